@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(liespline VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LIESPLINE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LIESPLINE_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
+option(LIESPLINE_BUILD_TOOLS "Build the liespline command-line tool" ON)
+option(LIESPLINE_NATIVE "Compile with -march=native (benchmarks)" OFF)
+set(LIESPLINE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(LIESPLINE_SANITIZE)
+  add_compile_options(-fsanitize=${LIESPLINE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${LIESPLINE_SANITIZE})
+endif()
+if(LIESPLINE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# ---- core: header-only, Eigen alone ----
+add_library(liespline_core INTERFACE)
+add_library(liespline::core ALIAS liespline_core)
+set_target_properties(liespline_core PROPERTIES EXPORT_NAME core)
+target_include_directories(liespline_core INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(liespline_core INTERFACE Eigen3::Eigen)
+target_compile_features(liespline_core INTERFACE cxx_std_20)
+
+# ---- layers on top of the core ----
+add_subdirectory(src)
+if(LIESPLINE_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(LIESPLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LIESPLINE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and package config: find_package(liespline) ----
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS liespline_core EXPORT liesplineTargets)
+install(EXPORT liesplineTargets NAMESPACE liespline:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/liespline)
+configure_package_config_file(cmake/liesplineConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/liesplineConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/liespline)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/liesplineConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/liesplineConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/liesplineConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/liespline)

@@ -1,0 +1,195 @@
+#pragma once
+// SO(3), the group of 3-D rotations, stored as a unit quaternion with coefficients in memory
+// order x, y, z, w (Eigen's own order, and the order of our JSON files).
+// Tangent: body-frame rotation vector (axis·angle). hat(ω) is the skew-symmetric matrix ω∧.
+
+#include <cmath>
+#include <sstream>
+#include <string_view>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "liespline/core/errors.hpp"
+#include "liespline/groups/scalar_math.hpp"
+
+namespace liespline {
+
+template <class Scalar_>
+class SO3 {
+ public:
+  using Scalar = Scalar_;
+  static constexpr int DoF = 3;
+  static constexpr int num_parameters = 4;
+  static constexpr bool is_vector_space = false;
+  static constexpr std::string_view name = "SO3";
+
+  using Tangent = Eigen::Matrix<Scalar, 3, 1>;
+  using Point = Eigen::Matrix<Scalar, 3, 1>;
+  using Jacobian = Eigen::Matrix<Scalar, 3, 3>;
+  using Matrix = Eigen::Matrix<Scalar, 3, 3>;
+  using Parameters = Eigen::Matrix<Scalar, 4, 1>;
+  using Quaternion = Eigen::Quaternion<Scalar>;
+
+  /// Norm tolerance: quaternions within it are normalised silently, others are rejected.
+  static constexpr double kUnitNormTolerance = 1e-6;
+
+  SO3() : q_(Scalar(1), Scalar(0), Scalar(0), Scalar(0)) {}
+
+  /// From a quaternion; it must be unit up to kUnitNormTolerance (then it is normalised),
+  /// otherwise InvalidControlPoint is thrown. Checked for floating-point scalars only.
+  explicit SO3(const Quaternion& q) : q_(checked_unit(q.coeffs())) {}
+
+  static SO3 identity() { return SO3(); }
+
+  /// Parameters [qx, qy, qz, qw], checked like the quaternion constructor.
+  static SO3 from_parameters(const Parameters& p) { return SO3(Unchecked{}, checked_unit(p)); }
+
+  /// A rotation from a rotation matrix (re-orthonormalised through the quaternion).
+  static SO3 from_matrix(const Matrix& R) { return SO3(Quaternion(R).normalized()); }
+
+  Parameters parameters() const { return q_.coeffs(); }
+  const Quaternion& quaternion() const { return q_; }
+  Matrix matrix() const { return q_.toRotationMatrix(); }
+
+  template <class NewScalar>
+  SO3<NewScalar> cast() const {
+    return SO3<NewScalar>::from_parameters(q_.coeffs().template cast<NewScalar>());
+  }
+
+  // ----- group operations -----
+  SO3 operator*(const SO3& other) const { return SO3(Unchecked{}, (q_ * other.q_).coeffs()); }
+  SO3 inverse() const { return SO3(Unchecked{}, q_.conjugate().coeffs()); }
+  /// Rotates a point: R·p.
+  Point act(const Point& p) const { return q_ * p; }
+  Point operator*(const Point& p) const { return act(p); }
+
+  /// Exp of a rotation vector, via the half-angle quaternion (cos θ/2, sin(θ/2)·ω/θ).
+  static SO3 exp(const Tangent& omega) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const Scalar theta_sq = omega.squaredNorm();
+    Scalar real, imag_factor;  // q = (imag_factor·ω, real)
+    if (theta_sq < Scalar(detail::small_angle_squared<Scalar>())) {
+      real = Scalar(1) - theta_sq / Scalar(8) + theta_sq * theta_sq / Scalar(384);
+      imag_factor = Scalar(0.5) - theta_sq / Scalar(48) + theta_sq * theta_sq / Scalar(3840);
+    } else {
+      const Scalar theta = sqrt(theta_sq);
+      const Scalar half = Scalar(0.5) * theta;
+      real = cos(half);
+      imag_factor = sin(half) / theta;
+    }
+    Parameters c;
+    c << imag_factor * omega, real;
+    return SO3(Unchecked{}, c);
+  }
+
+  /// Log, the rotation vector with angle in [0, π]. Uses atan2 so that it stays accurate up to
+  /// and including θ = π (where the quaternion's real part vanishes).
+  Tangent log() const {
+    using std::atan2;
+    using std::sqrt;
+    // q and −q are the same rotation; pick w ≥ 0 so that the angle is in [0, π].
+    const Scalar sign = q_.w() < Scalar(0) ? Scalar(-1) : Scalar(1);
+    const Scalar w = sign * q_.w();
+    const Tangent v = sign * q_.vec();
+    const Scalar n_sq = v.squaredNorm();
+    if (n_sq < Scalar(detail::small_angle_squared<Scalar>())) {
+      // θ/sin(θ/2) ≈ 2/w·(1 − n²/(3w²)) for small n = |sin(θ/2)|.
+      return (Scalar(2) / w - Scalar(2) / Scalar(3) * n_sq / (w * w * w)) * v;
+    }
+    const Scalar n = sqrt(n_sq);
+    return (Scalar(2) * atan2(n, w) / n) * v;
+  }
+
+  // ----- algebra -----
+  static Matrix hat(const Tangent& w) {
+    Matrix m;
+    m << Scalar(0), -w.z(), w.y(), w.z(), Scalar(0), -w.x(), -w.y(), w.x(), Scalar(0);
+    return m;
+  }
+  static Tangent vee(const Matrix& m) { return Tangent(m(2, 1), m(0, 2), m(1, 0)); }
+
+  /// Adj_R = R.
+  Jacobian adjoint() const { return matrix(); }
+  /// Adj_{R⁻¹} a = Rᵀ a.
+  Tangent inverse_adjoint_times(const Tangent& a) const { return q_.conjugate() * a; }
+  /// [a, b] = a × b.
+  static Tangent bracket(const Tangent& a, const Tangent& b) { return a.cross(b); }
+  /// ad(a) = a∧, so that ad(a)·b = [a, b].
+  static Jacobian ad(const Tangent& a) { return hat(a); }
+
+  // ----- Jacobians, supplement eqs. (72)–(73) -----
+  /// J_r(x) = 𝟙 − (1 − cos θ)/θ² x∧ + (θ − sin θ)/θ³ x∧²   (72)
+  static Jacobian right_jacobian(const Tangent& x) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const Scalar theta_sq = x.squaredNorm();
+    Scalar a, b;
+    if (theta_sq < Scalar(detail::jacobian_series_angle<Scalar>() *
+                          detail::jacobian_series_angle<Scalar>())) {
+      a = Scalar(0.5) - theta_sq / Scalar(24) + theta_sq * theta_sq / Scalar(720);
+      b = Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040);
+    } else {
+      const Scalar theta = sqrt(theta_sq);
+      const Scalar s = sin(Scalar(0.5) * theta);
+      a = Scalar(2) * s * s / theta_sq;  // (1 − cos θ)/θ² without cancellation
+      b = (theta - sin(theta)) / (theta_sq * theta);
+    }
+    const Matrix X = hat(x);
+    return Jacobian::Identity() - a * X + b * X * X;
+  }
+
+  /// J_r(x)⁻¹ = 𝟙 + ½ x∧ + (1/θ² − (1 + cos θ)/(2θ sin θ)) x∧²   (73)
+  /// The coefficient is evaluated as 1/θ² − cot(θ/2)/(2θ), finite up to θ = π.
+  static Jacobian right_jacobian_inverse(const Tangent& x) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const Scalar theta_sq = x.squaredNorm();
+    Scalar c;
+    if (theta_sq < Scalar(detail::jacobian_series_angle<Scalar>() *
+                          detail::jacobian_series_angle<Scalar>())) {
+      c = Scalar(1) / Scalar(12) + theta_sq / Scalar(720) + theta_sq * theta_sq / Scalar(30240);
+    } else {
+      const Scalar theta = sqrt(theta_sq);
+      const Scalar half = Scalar(0.5) * theta;
+      c = Scalar(1) / theta_sq - cos(half) / (Scalar(2) * theta * sin(half));
+    }
+    const Matrix X = hat(x);
+    return Jacobian::Identity() + Scalar(0.5) * X + c * X * X;
+  }
+
+  static Jacobian left_jacobian(const Tangent& x) { return right_jacobian(-x); }
+  static Jacobian left_jacobian_inverse(const Tangent& x) { return right_jacobian_inverse(-x); }
+
+ private:
+  struct Unchecked {};
+  SO3(Unchecked, const Parameters& c) : q_(c(3), c(0), c(1), c(2)) {}
+
+  static Parameters checked_unit(const Parameters& c) {
+    if constexpr (detail::is_floating_point_v<Scalar>) {
+      const Scalar norm = c.norm();
+      if (!c.allFinite() || !(std::abs(norm - Scalar(1)) <= Scalar(kUnitNormTolerance))) {
+        std::ostringstream msg;
+        msg.precision(17);
+        msg << "quaternion [qx,qy,qz,qw] = [" << c(0) << ", " << c(1) << ", " << c(2) << ", "
+            << c(3) << "] has norm " << norm << "; a rotation needs a finite quaternion with norm in [1 - "
+            << kUnitNormTolerance << ", 1 + " << kUnitNormTolerance << "]";
+        throw InvalidControlPoint(msg.str());
+      }
+      return c / norm;
+    } else {
+      return c;
+    }
+  }
+
+  Quaternion q_;
+};
+
+using SO3d = SO3<double>;
+using SO3f = SO3<float>;
+
+}  // namespace liespline

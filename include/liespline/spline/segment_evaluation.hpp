@@ -1,0 +1,101 @@
+#pragma once
+// Evaluation of one spline segment from its K control points, with the O(k) recurrences of
+// math.md §2 (supplement eqs. 74–77). These free functions are what the spline class, the
+// Jacobians and the Ceres cost functions share; they are templated on the scalar so that
+// ceres::Jet runs through exactly the same code.
+//
+// Segment i uses control points X_i … X_{i+K−1}; with d_j = Log(X_{i+j−1}⁻¹ X_{i+j}):
+//   X(u) = X_i · Π_{j=1}^{K−1} A_j,   A_j = Exp(λ_j(u) d_j).
+
+#include <array>
+
+#include "liespline/basis/basis_coefficients.hpp"
+#include "liespline/groups/lie_group.hpp"
+#include "liespline/spline/spline_sample.hpp"
+
+namespace liespline {
+
+/// d[j] = Log(X[j−1]⁻¹ X[j]) for j = 1 … K−1 (d[0] is unused and left zero, so that indices
+/// match the maths).
+template <int K, LieGroup G>
+std::array<typename G::Tangent, K> segment_increments(const G* X) {
+  std::array<typename G::Tangent, K> d;
+  d[0].setZero();
+  for (int j = 1; j < K; ++j) d[j] = (X[j - 1].inverse() * X[j]).log();
+  return d;
+}
+
+/// Value and body derivatives of a cumulative spline segment (any Lie group).
+///   velocity      ω^(j+1) = Adj_{A_j⁻¹} ω^(j) + λ̇_j d_j
+///   acceleration  ω̇^(j+1) = Adj_{A_j⁻¹} ω̇^(j) + λ̈_j d_j + [λ̇_j ω^(j+1), d_j]
+///   jerk          ω̈^(j+1) = Adj_{A_j⁻¹} ω̈^(j) + λ⃛_j d_j
+///                          + [λ̈_j ω^(j+1) + 2λ̇_j ω̇^(j+1) − λ̇_j² [ω^(j+1), d_j], d_j]   (75)
+/// all starting from zero (eq. 76). For SO(3), Adj_{A⁻¹} = Aᵀ and [a, b] = a × b, which is
+/// exactly the specialised recurrence of eq. (77).
+template <int MaxDerivative, int K, LieGroup G>
+SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
+    const G& X_i, const std::array<typename G::Tangent, K>& d,
+    const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda) {
+  using Scalar = typename G::Scalar;
+  using Tangent = typename G::Tangent;
+  SplineSample<G, MaxDerivative> out;
+  G X = X_i;
+  Tangent omega = Tangent::Zero(), omega_dot = Tangent::Zero(), omega_ddot = Tangent::Zero();
+  for (int j = 1; j < K; ++j) {
+    const G A = G::exp(lambda(j, 0) * d[j]);
+    X = X * A;
+    if constexpr (MaxDerivative >= kVelocity) {
+      const Scalar l1 = lambda(j, 1);
+      omega = A.inverse_adjoint_times(omega) + l1 * d[j];
+      if constexpr (MaxDerivative >= kAcceleration) {
+        const Scalar l2 = lambda(j, 2);
+        const Tangent omega_d = G::bracket(omega, d[j]);  // [ω^(j+1), d_j]
+        omega_dot = A.inverse_adjoint_times(omega_dot) + l2 * d[j] + l1 * omega_d;
+        if constexpr (MaxDerivative >= kJerk) {
+          const Scalar l3 = lambda(j, 3);
+          omega_ddot = A.inverse_adjoint_times(omega_ddot) + l3 * d[j] +
+                       G::bracket(l2 * omega + Scalar(2) * l1 * omega_dot - l1 * l1 * omega_d, d[j]);
+        }
+      }
+    }
+  }
+  out.value = X;
+  out.body_velocity = omega;
+  out.body_acceleration = omega_dot;
+  out.body_jerk = omega_ddot;
+  return out;
+}
+
+/// Value and derivatives of an ordinary B-spline segment on a vector space:
+/// p^(n)(u) = Σ_s b_s^(n)(u) p_{i+s} with b = M^(k) u⃗ (non-cumulative).
+template <int MaxDerivative, int K, VectorSpaceGroup G>
+SplineSample<G, MaxDerivative> evaluate_vector_segment(
+    const G* p, const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& b) {
+  using Tangent = typename G::Tangent;
+  std::array<Tangent, MaxDerivative + 1> sums;
+  for (auto& s : sums) s.setZero();
+  for (int s = 0; s < K; ++s)
+    for (int n = 0; n <= MaxDerivative; ++n) sums[n] += b(s, n) * p[s].vector();
+  SplineSample<G, MaxDerivative> out;
+  out.value = G::exp(sums[0]);
+  if constexpr (MaxDerivative >= kVelocity) out.body_velocity = sums[1];
+  if constexpr (MaxDerivative >= kAcceleration) out.body_acceleration = sums[2];
+  if constexpr (MaxDerivative >= kJerk) out.body_jerk = sums[3];
+  return out;
+}
+
+/// One segment from its K control points X[0 … K−1] at normalised time u, with 1/Δt = inv_dt.
+/// Dispatches to the ordinary B-spline on vector spaces, the cumulative recurrence otherwise.
+template <int MaxDerivative, int K, LieGroup G>
+SplineSample<G, MaxDerivative> evaluate_segment(const G* X, const typename G::Scalar& u,
+                                                const typename G::Scalar& inv_dt) {
+  if constexpr (VectorSpaceGroup<G>) {
+    return evaluate_vector_segment<MaxDerivative, K>(
+        X, uniform_coefficients<MaxDerivative, K>(u, inv_dt));
+  } else {
+    return evaluate_cumulative_segment<MaxDerivative, K>(
+        X[0], segment_increments<K>(X), cumulative_coefficients<MaxDerivative, K>(u, inv_dt));
+  }
+}
+
+}  // namespace liespline

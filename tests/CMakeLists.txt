@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# Ceres is a test-only dependency of the core tests: ceres::Jet checks that automatic
+# differentiation runs through every templated evaluation. The core itself never includes it.
+find_package(Ceres REQUIRED)
+
+# One executable per test file keeps rebuilds small; each links the core and GoogleTest.
+# Tests that read ../shared/data get its path from LIESPLINE_SHARED_DIR and skip without it.
+function(liespline_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE liespline::core GTest::gtest_main ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+    PROPERTIES ENVIRONMENT "LIESPLINE_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared")
+endfunction()
+
+liespline_add_test(test_smoke)
