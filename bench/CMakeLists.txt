@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark). Configure a separate Release build:
+#   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DLIESPLINE_BUILD_BENCHMARKS=ON [-DLIESPLINE_NATIVE=ON]
+find_package(benchmark REQUIRED)
+find_package(Ceres REQUIRED)  # ceres::Jet for the autodiff comparisons; benchmarks only
+
+function(liespline_add_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE liespline::core benchmark::benchmark Ceres::ceres ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endfunction()
