@@ -4,6 +4,7 @@
 // Tangent: body-frame rotation vector (axis·angle). hat(ω) is the skew-symmetric matrix ω∧.
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -180,6 +181,9 @@ class SO3 {
             << kUnitNormTolerance << ", 1 + " << kUnitNormTolerance << "]";
         throw InvalidControlPoint(msg.str());
       }
+      // Rescaling a quaternion that is unit up to rounding only perturbs its last bits and would
+      // make from_parameters(X.parameters()) differ from X (no exact file round trip).
+      if (std::abs(norm - Scalar(1)) <= Scalar(4) * std::numeric_limits<Scalar>::epsilon()) return c;
       return c / norm;
     } else {
       return c;
