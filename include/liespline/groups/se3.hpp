@@ -167,19 +167,26 @@ class SE3 {
     return t;
   }
 
+  /// Where q_block switches to its series. The closed forms of a and c lose about eps/θ in Q
+  /// (cancellation of order θ³ and θ⁵), the truncated series gain about θ⁷/9!; the switch is
+  /// where the two balance, so it is larger than the SO(3) one (~1e-14 in double, ~3e-7 in float).
+  static constexpr double q_block_series_angle() {
+    if constexpr (std::is_same_v<Scalar, float>) return 0.7;
+    return 0.06;
+  }
+
   /// Barfoot's Q(ρ, φ), the upper-right block of the SE(3) left Jacobian (his eq. 7.86):
   ///   Q = ½ρ∧ + a (φ∧ρ∧ + ρ∧φ∧ + φ∧ρ∧φ∧) + b (φ∧φ∧ρ∧ + ρ∧φ∧φ∧ − 3φ∧ρ∧φ∧)
   ///         + c (φ∧ρ∧φ∧φ∧ + φ∧φ∧ρ∧φ∧),
   ///   a = (θ − sin θ)/θ³,  b = (θ² + 2cos θ − 2)/(2θ⁴),  c = (2θ − 3 sin θ + θ cos θ)/(2θ⁵),
-  /// with Taylor series below jacobian_series_angle (the closed forms cancel there).
+  /// with Taylor series below q_block_series_angle (the closed forms cancel there).
   static Matrix3 q_block(const Vector3& rho, const Vector3& phi) {
     using std::cos;
     using std::sin;
     using std::sqrt;
     const Scalar theta_sq = phi.squaredNorm();
     Scalar a, b, c;
-    if (theta_sq < Scalar(detail::jacobian_series_angle<Scalar>() *
-                          detail::jacobian_series_angle<Scalar>())) {
+    if (theta_sq < Scalar(q_block_series_angle() * q_block_series_angle())) {
       a = Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040);
       b = Scalar(1) / Scalar(24) - theta_sq / Scalar(720) + theta_sq * theta_sq / Scalar(40320);
       c = Scalar(1) / Scalar(120) - theta_sq / Scalar(2520) + theta_sq * theta_sq / Scalar(120960);
@@ -188,7 +195,9 @@ class SE3 {
       const Scalar s = sin(theta), co = cos(theta);
       const Scalar theta_4 = theta_sq * theta_sq;
       a = (theta - s) / (theta_sq * theta);
-      b = (theta_sq + Scalar(2) * co - Scalar(2)) / (Scalar(2) * theta_4);
+      const Scalar half_sin = sin(Scalar(0.5) * theta);
+      // θ² + 2cos θ − 2 = θ² − 4 sin²(θ/2): avoids the absolute rounding error of cos θ ≈ 1.
+      b = (theta_sq - Scalar(4) * half_sin * half_sin) / (Scalar(2) * theta_4);
       c = (Scalar(2) * theta - Scalar(3) * s + theta * co) / (Scalar(2) * theta_4 * theta);
     }
     const Matrix3 P = Rotation::hat(phi);
