@@ -19,27 +19,42 @@ namespace liespline {
 template <class Scalar, int K, int MaxDerivative>
 using BasisCoefficients = Eigen::Matrix<Scalar, K, MaxDerivative + 1>;
 
+/// The n-th u-derivative of a blending matrix, as a matrix on the powers (1, u, …, u^{k−1}):
+/// entry (j, p) = m_{j, p+n} · (p+n)!/p!, so that dⁿb_j/duⁿ = Σ_p entry(j, p) u^p.
+template <int K>
+constexpr BlendingMatrix<K> derivative_matrix(const BlendingMatrix<K>& m, int n) {
+  BlendingMatrix<K> out{};
+  for (int j = 0; j < K; ++j)
+    for (int p = 0; p + n < K; ++p) {
+      double falling = 1.0;  // (p+n)!/p!
+      for (int f = 1; f <= n; ++f) falling *= static_cast<double>(p + f);
+      out[j][p] = m[j][p + n] * falling;
+    }
+  return out;
+}
+
+/// The blending matrix and its u-derivatives 1 … 3, computed once at compile time.
+template <int K>
+struct BlendingDerivatives {
+  std::array<BlendingMatrix<K>, 4> d;
+  explicit constexpr BlendingDerivatives(const BlendingMatrix<K>& m)
+      : d{derivative_matrix<K>(m, 0), derivative_matrix<K>(m, 1), derivative_matrix<K>(m, 2),
+          derivative_matrix<K>(m, 3)} {}
+};
+
 template <int MaxDerivative, int K, class Scalar>
-BasisCoefficients<Scalar, K, MaxDerivative> basis_coefficients(const BlendingMatrix<K>& m,
+BasisCoefficients<Scalar, K, MaxDerivative> basis_coefficients(const BlendingDerivatives<K>& m,
                                                                const Scalar& u,
                                                                const Scalar& inv_dt) {
-  static_assert(MaxDerivative >= 0, "derivative order must be non-negative");
+  static_assert(MaxDerivative >= 0 && MaxDerivative <= 3, "derivatives up to jerk");
   // Orders n ≥ K give zero columns: the polynomial pieces have degree K − 1.
-  // powers[p] = u^p
-  Scalar powers[K];
-  powers[0] = Scalar(1);
-  for (int p = 1; p < K; ++p) powers[p] = powers[p - 1] * u;
-
   BasisCoefficients<Scalar, K, MaxDerivative> result;
   Scalar scale = Scalar(1);  // (1/Δt)^n
   for (int n = 0; n <= MaxDerivative; ++n) {
     for (int j = 0; j < K; ++j) {
-      Scalar sum = Scalar(0);
-      for (int p = n; p < K; ++p) {
-        double falling = 1.0;  // p!/(p−n)!: the n-th derivative of u^p is falling·u^{p−n}
-        for (int f = 0; f < n; ++f) falling *= static_cast<double>(p - f);
-        sum += Scalar(m[j][p] * falling) * powers[p - n];
-      }
+      // Horner's scheme over the powers of u.
+      Scalar sum = Scalar(m.d[n][j][K - 1]);
+      for (int p = K - 2; p >= 0; --p) sum = sum * u + Scalar(m.d[n][j][p]);
       result(j, n) = sum * scale;
     }
     scale *= inv_dt;
@@ -51,7 +66,7 @@ BasisCoefficients<Scalar, K, MaxDerivative> basis_coefficients(const BlendingMat
 template <int MaxDerivative, int K, class Scalar>
 BasisCoefficients<Scalar, K, MaxDerivative> cumulative_coefficients(const Scalar& u,
                                                                     const Scalar& inv_dt) {
-  static constexpr BlendingMatrix<K> kM = cumulative_blending_matrix<K>();
+  static constexpr BlendingDerivatives<K> kM{cumulative_blending_matrix<K>()};
   return basis_coefficients<MaxDerivative, K>(kM, u, inv_dt);
 }
 
@@ -59,7 +74,7 @@ BasisCoefficients<Scalar, K, MaxDerivative> cumulative_coefficients(const Scalar
 template <int MaxDerivative, int K, class Scalar>
 BasisCoefficients<Scalar, K, MaxDerivative> uniform_coefficients(const Scalar& u,
                                                                  const Scalar& inv_dt) {
-  static constexpr BlendingMatrix<K> kM = blending_matrix<K>();
+  static constexpr BlendingDerivatives<K> kM{blending_matrix<K>()};
   return basis_coefficients<MaxDerivative, K>(kM, u, inv_dt);
 }
 

@@ -36,6 +36,8 @@ concept LieGroup = requires(const G& X, const typename G::Tangent& a,
   { X.adjoint() } -> std::same_as<typename G::Jacobian>;
   // Adj_{X⁻¹} a without forming the matrix: the step of every O(k) recurrence.
   { X.inverse_adjoint_times(a) } -> std::same_as<typename G::Tangent>;
+  // The same as an operator, for applying it to several vectors (ω, ω̇, ω̈) at once.
+  { X.inverse_adjoint_map() * a } -> std::convertible_to<typename G::Tangent>;
   { G::bracket(a, a) } -> std::same_as<typename G::Tangent>;
   { G::ad(a) } -> std::same_as<typename G::Jacobian>;
 

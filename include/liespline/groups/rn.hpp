@@ -65,6 +65,11 @@ class Rn {
 
   Jacobian adjoint() const { return Jacobian::Identity(); }
   Tangent inverse_adjoint_times(const Tangent& a) const { return a; }
+  /// Adj_{X⁻¹} = 𝟙, as an operator (applying it is free).
+  struct IdentityMap {
+    const Tangent& operator*(const Tangent& a) const { return a; }
+  };
+  IdentityMap inverse_adjoint_map() const { return {}; }
   static Tangent bracket(const Tangent&, const Tangent&) { return Tangent::Zero(); }
   static Jacobian ad(const Tangent&) { return Jacobian::Zero(); }
 

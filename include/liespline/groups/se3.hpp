@@ -80,13 +80,16 @@ class SE3 {
   static SE3 exp(const Tangent& xi) {
     const Vector3 rho = xi.template head<3>();
     const Vector3 phi = xi.template tail<3>();
-    // V(φ) = J_l(φ) for SO(3).
-    return SE3(Unchecked{}, Rotation::exp(phi), Rotation::left_jacobian(phi) * rho);
+    // V(φ)ρ = J_l(φ)ρ = ρ + a φ×ρ + b φ×(φ×ρ), sharing the rotation's sincos.
+    const auto e = Rotation::exp_with_jacobian(phi);
+    const Vector3 phi_x_rho = phi.cross(rho);
+    return SE3(Unchecked{}, e.rotation, rho + e.a * phi_x_rho + e.b * phi.cross(phi_x_rho));
   }
   Tangent log() const {
     const Vector3 phi = rotation_.log();
     Tangent xi;
-    xi << Rotation::left_jacobian_inverse(phi) * translation_, phi;
+    xi.template head<3>() = Rotation::left_jacobian_inverse(phi) * translation_;
+    xi.template tail<3>() = phi;
     return xi;
   }
 
@@ -113,15 +116,31 @@ class SE3 {
   Tangent inverse_adjoint_times(const Tangent& xi) const {
     const Vector3 phi = xi.template tail<3>();
     Tangent out;
-    out << rotation_.inverse_adjoint_times(xi.template head<3>() - translation_.cross(phi)),
-        rotation_.inverse_adjoint_times(phi);
+    out.template head<3>() = rotation_.inverse_adjoint_times(xi.template head<3>() - translation_.cross(phi));
+    out.template tail<3>() = rotation_.inverse_adjoint_times(phi);
     return out;
+  }
+  /// Adj_{X⁻¹} as an operator to apply several times: keeps Rᵀ and t.
+  struct InverseAdjointMap {
+    Matrix3 rotation_transpose;
+    Vector3 translation;
+    Tangent operator*(const Tangent& xi) const {
+      const Vector3 phi = xi.template tail<3>();
+      Tangent out;
+      out.template head<3>() = rotation_transpose * (xi.template head<3>() - translation.cross(phi));
+      out.template tail<3>() = rotation_transpose * phi;
+      return out;
+    }
+  };
+  InverseAdjointMap inverse_adjoint_map() const {
+    return {rotation_.matrix().transpose(), translation_};
   }
   static Tangent bracket(const Tangent& a, const Tangent& b) {
     const Vector3 rho_a = a.template head<3>(), phi_a = a.template tail<3>();
     const Vector3 rho_b = b.template head<3>(), phi_b = b.template tail<3>();
     Tangent out;
-    out << phi_a.cross(rho_b) - phi_b.cross(rho_a), phi_a.cross(phi_b);
+    out.template head<3>() = phi_a.cross(rho_b) - phi_b.cross(rho_a);
+    out.template tail<3>() = phi_a.cross(phi_b);
     return out;
   }
   /// ad(ξ) = [[φ∧, ρ∧], [0, φ∧]], so that ad(a)·b = [a, b].

@@ -59,31 +59,27 @@ class SO3 {
   }
 
   // ----- group operations -----
-  SO3 operator*(const SO3& other) const { return SO3(Unchecked{}, (q_ * other.q_).coeffs()); }
-  SO3 inverse() const { return SO3(Unchecked{}, q_.conjugate().coeffs()); }
+  SO3 operator*(const SO3& other) const { return SO3(Unchecked{}, q_ * other.q_); }
+  SO3 inverse() const { return SO3(Unchecked{}, q_.conjugate()); }
   /// Rotates a point: R·p.
   Point act(const Point& p) const { return q_ * p; }
   Point operator*(const Point& p) const { return act(p); }
 
   /// Exp of a rotation vector, via the half-angle quaternion (cos θ/2, sin(θ/2)·ω/θ).
-  static SO3 exp(const Tangent& omega) {
-    using std::cos;
-    using std::sin;
-    using std::sqrt;
-    const Scalar theta_sq = omega.squaredNorm();
-    Scalar real, imag_factor;  // q = (imag_factor·ω, real)
-    if (theta_sq < Scalar(detail::small_angle_squared<Scalar>())) {
-      real = Scalar(1) - theta_sq / Scalar(8) + theta_sq * theta_sq / Scalar(384);
-      imag_factor = Scalar(0.5) - theta_sq / Scalar(48) + theta_sq * theta_sq / Scalar(3840);
-    } else {
-      const Scalar theta = sqrt(theta_sq);
-      const Scalar half = Scalar(0.5) * theta;
-      real = cos(half);
-      imag_factor = sin(half) / theta;
-    }
-    Parameters c;
-    c << imag_factor * omega, real;
-    return SO3(Unchecked{}, c);
+  static SO3 exp(const Tangent& omega) { return from_half_angle(omega, half_angle(omega.squaredNorm())); }
+
+  /// Exp(φ) together with the coefficients of J_l(φ) = 𝟙 + a φ∧ + b φ∧², sharing one sincos
+  /// (SE(3)'s Exp needs both).
+  struct ExpWithJacobian {
+    SO3 rotation;
+    Scalar a;  ///< (1 − cos θ)/θ²
+    Scalar b;  ///< (θ − sin θ)/θ³
+  };
+  static ExpWithJacobian exp_with_jacobian(const Tangent& phi) {
+    const Scalar theta_sq = phi.squaredNorm();
+    const HalfAngle h = half_angle(theta_sq);
+    return {from_half_angle(phi, h), Scalar(2) * h.sin_over_theta * h.sin_over_theta,
+            theta_minus_sin_over_cube(theta_sq, h)};
   }
 
   /// Log, the rotation vector with angle in [0, π]. Uses atan2 so that it stays accurate up to
@@ -116,6 +112,9 @@ class SO3 {
   Jacobian adjoint() const { return matrix(); }
   /// Adj_{R⁻¹} a = Rᵀ a.
   Tangent inverse_adjoint_times(const Tangent& a) const { return q_.conjugate() * a; }
+  /// Adj_{R⁻¹} as an operator to apply several times (Rᵀ; cheaper than repeated quaternion
+  /// rotations once it is used for more than one vector).
+  Jacobian inverse_adjoint_map() const { return matrix().transpose(); }
   /// [a, b] = a × b.
   static Tangent bracket(const Tangent& a, const Tangent& b) { return a.cross(b); }
   /// ad(a) = a∧, so that ad(a)·b = [a, b].
@@ -124,21 +123,11 @@ class SO3 {
   // ----- Jacobians, supplement eqs. (72)–(73) -----
   /// J_r(x) = 𝟙 − (1 − cos θ)/θ² x∧ + (θ − sin θ)/θ³ x∧²   (72)
   static Jacobian right_jacobian(const Tangent& x) {
-    using std::cos;
-    using std::sin;
-    using std::sqrt;
     const Scalar theta_sq = x.squaredNorm();
-    Scalar a, b;
-    if (theta_sq < Scalar(detail::jacobian_series_angle<Scalar>() *
-                          detail::jacobian_series_angle<Scalar>())) {
-      a = Scalar(0.5) - theta_sq / Scalar(24) + theta_sq * theta_sq / Scalar(720);
-      b = Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040);
-    } else {
-      const Scalar theta = sqrt(theta_sq);
-      const Scalar s = sin(Scalar(0.5) * theta);
-      a = Scalar(2) * s * s / theta_sq;  // (1 − cos θ)/θ² without cancellation
-      b = (theta - sin(theta)) / (theta_sq * theta);
-    }
+    const HalfAngle h = half_angle(theta_sq);
+    // (1 − cos θ)/θ² = 2 sin²(θ/2)/θ², free of cancellation.
+    const Scalar a = Scalar(2) * h.sin_over_theta * h.sin_over_theta;
+    const Scalar b = theta_minus_sin_over_cube(theta_sq, h);
     const Matrix X = hat(x);
     return Jacobian::Identity() - a * X + b * X * X;
   }
@@ -167,8 +156,44 @@ class SO3 {
   static Jacobian left_jacobian_inverse(const Tangent& x) { return right_jacobian_inverse(-x); }
 
  private:
+  /// cos(θ/2) and sin(θ/2)/θ, with Taylor series near θ = 0 (no sqrt there, so Jets stay finite).
+  struct HalfAngle {
+    Scalar cos_half;
+    Scalar sin_over_theta;
+    Scalar theta;  ///< only meaningful when not small
+    bool small;
+  };
+  static HalfAngle half_angle(const Scalar& theta_sq) {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    if (theta_sq < Scalar(detail::small_angle_squared<Scalar>())) {
+      return {Scalar(1) - theta_sq / Scalar(8) + theta_sq * theta_sq / Scalar(384),
+              Scalar(0.5) - theta_sq / Scalar(48) + theta_sq * theta_sq / Scalar(3840), Scalar(0), true};
+    }
+    const Scalar theta = sqrt(theta_sq);
+    const Scalar half = Scalar(0.5) * theta;
+    return {cos(half), sin(half) / theta, theta, false};
+  }
+  static SO3 from_half_angle(const Tangent& omega, const HalfAngle& h) {
+    // Built coefficient by coefficient: a comma initializer here compiles to a slow dynamic loop.
+    const Scalar f = h.sin_over_theta;
+    return SO3(Unchecked{}, Quaternion(h.cos_half, f * omega.x(), f * omega.y(), f * omega.z()));
+  }
+  /// (θ − sin θ)/θ³ with sin θ = 2 sin(θ/2) cos(θ/2); series below jacobian_series_angle, where
+  /// the difference cancels.
+  static Scalar theta_minus_sin_over_cube(const Scalar& theta_sq, const HalfAngle& h) {
+    if (theta_sq < Scalar(detail::jacobian_series_angle<Scalar>() *
+                          detail::jacobian_series_angle<Scalar>())) {
+      return Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040);
+    }
+    const Scalar sin_theta = Scalar(2) * h.sin_over_theta * h.theta * h.cos_half;
+    return (h.theta - sin_theta) / (theta_sq * h.theta);
+  }
+
   struct Unchecked {};
   SO3(Unchecked, const Parameters& c) : q_(c(3), c(0), c(1), c(2)) {}
+  SO3(Unchecked, const Quaternion& q) : q_(q) {}
 
   static Parameters checked_unit(const Parameters& c) {
     if constexpr (detail::is_floating_point_v<Scalar>) {

@@ -45,15 +45,16 @@ SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
     const G A = G::exp(lambda(j, 0) * d[j]);
     X = X * A;
     if constexpr (MaxDerivative >= kVelocity) {
+      const auto adj_inv = A.inverse_adjoint_map();  // Adj_{A_j⁻¹}
       const Scalar l1 = lambda(j, 1);
-      omega = A.inverse_adjoint_times(omega) + l1 * d[j];
+      omega = adj_inv * omega + l1 * d[j];
       if constexpr (MaxDerivative >= kAcceleration) {
         const Scalar l2 = lambda(j, 2);
         const Tangent omega_d = G::bracket(omega, d[j]);  // [ω^(j+1), d_j]
-        omega_dot = A.inverse_adjoint_times(omega_dot) + l2 * d[j] + l1 * omega_d;
+        omega_dot = adj_inv * omega_dot + l2 * d[j] + l1 * omega_d;
         if constexpr (MaxDerivative >= kJerk) {
           const Scalar l3 = lambda(j, 3);
-          omega_ddot = A.inverse_adjoint_times(omega_ddot) + l3 * d[j] +
+          omega_ddot = adj_inv * omega_ddot + l3 * d[j] +
                        G::bracket(l2 * omega + Scalar(2) * l1 * omega_dot - l1 * l1 * omega_d, d[j]);
         }
       }
