@@ -4,7 +4,9 @@
 //   ours/cached : UniformSpline::evaluate, which reuses the cached increments d_j
 //   ours/raw    : evaluate_segment from K raw control points (computes the K−1 Logs per call,
 //                 as a cost function does inside an optimiser)
-//   baseline    : baseline::evaluate_segment (product rule) from the same raw control points
+//   baseline_cached : the product-rule baseline on the same cached increments (only the
+//                     time-derivative routine differs, as in the paper's comparison)
+//   baseline_raw    : baseline::evaluate_segment (product rule) from the same raw control points
 //
 // Build: cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DLIESPLINE_BUILD_BENCHMARKS=ON
 //        -DLIESPLINE_BUILD_TESTS=OFF [-DLIESPLINE_NATIVE=ON]
@@ -51,16 +53,25 @@ void register_group(const std::string& group) {
       const auto spline = random_spline<G, K>();
       run(state, spline, [&](TimeNs t) {
         const SegmentTime s = spline.segment(t);
-        return evaluate_segment<N, K>(spline.control_points().data() + s.index, s.u, 1e9 / kDt);
+        return evaluate_segment<N, K>(spline.control_points().data() + s.index, s.u, spline.inverse_dt_seconds());
       });
     });
 #ifdef LIESPLINE_HAVE_BASELINE
-    benchmark::RegisterBenchmark(("baseline" + suffix).c_str(), [](benchmark::State& state) {
+    benchmark::RegisterBenchmark(("baseline_cached" + suffix).c_str(), [](benchmark::State& state) {
+      const auto spline = random_spline<G, K>();
+      run(state, spline, [&](TimeNs t) {
+        const SegmentTime s = spline.segment(t);
+        return baseline::evaluate_cumulative_segment<N, K>(
+            spline.control_point(s.index), spline.segment_increments_at(s.index),
+            cumulative_coefficients<N, K>(s.u, spline.inverse_dt_seconds()));
+      });
+    });
+    benchmark::RegisterBenchmark(("baseline_raw" + suffix).c_str(), [](benchmark::State& state) {
       const auto spline = random_spline<G, K>();
       run(state, spline, [&](TimeNs t) {
         const SegmentTime s = spline.segment(t);
         return baseline::evaluate_segment<N, K>(spline.control_points().data() + s.index,
-                                                 s.u, 1e9 / kDt);
+                                                 s.u, spline.inverse_dt_seconds());
       });
     });
 #endif
