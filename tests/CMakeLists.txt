@@ -15,3 +15,7 @@ function(liespline_add_test name)
 endfunction()
 
 liespline_add_test(test_smoke)
+
+# I/O layer (spline files) and the command-line tool.
+liespline_add_test(test_io_roundtrip liespline::io)
+liespline_add_test(test_io_errors liespline::io)

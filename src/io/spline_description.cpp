@@ -1,0 +1,278 @@
+// JSON reading and writing of spline descriptions; the only translation unit that uses
+// nlohmann_json, so the header-only core stays free of it.
+
+#include "liespline/io/spline_description.hpp"
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "liespline/basis/blending_matrix.hpp"
+
+namespace liespline::io {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr std::array<GroupKind, 4> kGroups = {GroupKind::kSO3, GroupKind::kSE3, GroupKind::kR3xSO3,
+                                              GroupKind::kRn};
+constexpr std::array<std::string_view, 7> kKeys = {"format", "group", "dim",           "order",
+                                                   "t0_ns",  "dt_ns", "control_points"};
+
+std::string layout(GroupKind group, int dim) {
+  switch (group) {
+    case GroupKind::kSO3: return "[qx,qy,qz,qw]";
+    case GroupKind::kSE3:
+    case GroupKind::kR3xSO3: return "[qx,qy,qz,qw,tx,ty,tz]";
+    case GroupKind::kRn: return "[x1,...,x" + std::to_string(dim) + "]";
+  }
+  return {};
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw FormatError(source + ": " + what);
+}
+
+// The JSON text of a value, shortened so that a huge array does not flood the message.
+std::string shown(const Json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+const Json& required(const Json& root, std::string_view key, const std::string& source) {
+  const auto it = root.find(key);
+  if (it == root.end()) fail(source, "missing field \"" + std::string(key) + "\"");
+  return *it;
+}
+
+std::string required_string(const Json& root, std::string_view key, const std::string& source) {
+  const Json& value = required(root, key, source);
+  if (!value.is_string()) {
+    fail(source, "field \"" + std::string(key) + "\" must be a string, got " + shown(value));
+  }
+  return value.get<std::string>();
+}
+
+std::int64_t required_int64(const Json& root, std::string_view key, const std::string& source) {
+  const Json& value = required(root, key, source);
+  const bool fits = value.is_number_integer() &&
+                    (!value.is_number_unsigned() ||
+                     value.get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<std::int64_t>::max()));
+  if (!fits) {
+    fail(source, "field \"" + std::string(key) + "\" must be an integer in the int64 range [" +
+                     std::to_string(std::numeric_limits<std::int64_t>::min()) + ", " +
+                     std::to_string(std::numeric_limits<std::int64_t>::max()) + "], got " + shown(value));
+  }
+  return value.get<std::int64_t>();
+}
+
+int required_int(const Json& root, std::string_view key, const std::string& source) {
+  const std::int64_t value = required_int64(root, key, source);
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    fail(source, "field \"" + std::string(key) + "\" = " + std::to_string(value) + " is not a valid " +
+                     std::string(key));
+  }
+  return static_cast<int>(value);
+}
+
+GroupKind parse_group(const std::string& name, const std::string& source) {
+  for (GroupKind group : kGroups) {
+    if (group_name(group) == name) return group;
+  }
+  fail(source, "unknown group \"" + name + "\"; valid groups: \"SO3\", \"SE3\", \"R3xSO3\", \"Rn\"");
+}
+
+Eigen::VectorXd parse_control_point(const Json& point, std::size_t m, const SplineDescription& d) {
+  const int expected = parameters_per_control_point(d.group, d.dim);
+  const std::string where = "control point " + std::to_string(m);
+  if (!point.is_array()) {
+    fail(d.source, where + " must be an array " + layout(d.group, d.dim) + ", got " + shown(point));
+  }
+  if (point.size() != static_cast<std::size_t>(expected)) {
+    fail(d.source, where + " has " + std::to_string(point.size()) + " values; group " +
+                       std::string(group_name(d.group)) + " needs " + std::to_string(expected) + " " +
+                       layout(d.group, d.dim));
+  }
+  Eigen::VectorXd values(expected);
+  for (int c = 0; c < expected; ++c) {
+    const Json& value = point[static_cast<std::size_t>(c)];
+    if (!value.is_number()) {
+      fail(d.source, where + ", value " + std::to_string(c) + " is " + shown(value) +
+                         "; expected a finite number");
+    }
+    values(c) = value.get<double>();
+  }
+  return values;
+}
+
+void check_dim(const SplineDescription& d) {
+  if (d.group == GroupKind::kRn ? d.dim < 1 : d.dim != 0) {
+    fail(d.source, d.group == GroupKind::kRn
+                       ? "dim = " + std::to_string(d.dim) + " is invalid for group Rn; it must be >= 1"
+                       : "dim = " + std::to_string(d.dim) + " is only valid for group Rn");
+  }
+}
+
+}  // namespace
+
+std::string_view group_name(GroupKind group) {
+  switch (group) {
+    case GroupKind::kSO3: return "SO3";
+    case GroupKind::kSE3: return "SE3";
+    case GroupKind::kR3xSO3: return "R3xSO3";
+    case GroupKind::kRn: return "Rn";
+  }
+  return "?";
+}
+
+void validate(const SplineDescription& d) {
+  check_dim(d);
+  if (d.order < kMinOrder || d.order > kMaxOrder) {
+    fail(d.source, "order " + std::to_string(d.order) + " is outside the supported orders [" +
+                       std::to_string(kMinOrder) + ", " + std::to_string(kMaxOrder) + "]");
+  }
+  if (d.dt_ns <= 0) {
+    fail(d.source, "dt_ns = " + std::to_string(d.dt_ns) + " is invalid; the knot spacing must be > 0");
+  }
+  if (d.control_points.size() < static_cast<std::size_t>(d.order)) {
+    fail(d.source, "a spline of order " + std::to_string(d.order) + " needs at least " +
+                       std::to_string(d.order) + " control points, got " +
+                       std::to_string(d.control_points.size()));
+  }
+  const int expected = parameters_per_control_point(d.group, d.dim);
+  for (std::size_t m = 0; m < d.control_points.size(); ++m) {
+    const Eigen::VectorXd& p = d.control_points[m];
+    if (p.size() != expected) {
+      fail(d.source, "control point " + std::to_string(m) + " has " + std::to_string(p.size()) +
+                         " values; group " + std::string(group_name(d.group)) + " needs " +
+                         std::to_string(expected) + " " + layout(d.group, d.dim));
+    }
+    for (int c = 0; c < expected; ++c) {
+      if (!std::isfinite(p(c))) {
+        std::ostringstream value;
+        value << p(c);
+        fail(d.source, "control point " + std::to_string(m) + ", value " + std::to_string(c) + " is " +
+                           value.str() + "; expected a finite number");
+      }
+    }
+  }
+}
+
+SplineDescription parse_spline_description(std::string_view json_text, std::string source) {
+  Json root;
+  try {
+    root = Json::parse(json_text.begin(), json_text.end());
+  } catch (const Json::exception& e) {
+    // nlohmann names the line, column and text it stopped at (NaN is not JSON), or the number
+    // that overflows a double (1e999).
+    fail(source, std::string("not valid JSON: ") + e.what());
+  }
+  if (!root.is_object()) fail(source, "the top level must be a JSON object, got " + shown(root));
+  for (const auto& item : root.items()) {
+    bool known = false;
+    for (std::string_view key : kKeys) known = known || item.key() == key;
+    if (!known) {
+      fail(source, "unknown field \"" + item.key() +
+                       "\"; valid fields: format, group, dim (Rn only), order, t0_ns, dt_ns, control_points");
+    }
+  }
+
+  const std::string format = required_string(root, "format", source);
+  if (format != kSplineFormat) {
+    fail(source, "unknown format \"" + format + "\"; this version reads \"" + std::string(kSplineFormat) + "\"");
+  }
+  SplineDescription d;
+  d.source = std::move(source);
+  d.group = parse_group(required_string(root, "group", d.source), d.source);
+  if (d.group == GroupKind::kRn) {
+    d.dim = required_int(root, "dim", d.source);
+  } else if (root.contains("dim")) {
+    fail(d.source, "field \"dim\" = " + shown(root["dim"]) + " is only valid for group Rn");
+  }
+  d.order = required_int(root, "order", d.source);
+  d.t0_ns = required_int64(root, "t0_ns", d.source);
+  d.dt_ns = required_int64(root, "dt_ns", d.source);
+  check_dim(d);  // before the control points are sized by it
+
+  const Json& points = required(root, "control_points", d.source);
+  if (!points.is_array()) {
+    fail(d.source, "field \"control_points\" must be an array of " + layout(d.group, d.dim) +
+                       " arrays, got " + shown(points));
+  }
+  d.control_points.reserve(points.size());
+  for (std::size_t m = 0; m < points.size(); ++m) {
+    d.control_points.push_back(parse_control_point(points[m], m, d));
+  }
+  validate(d);
+  return d;
+}
+
+std::string format_spline_description(const SplineDescription& d) {
+  validate(d);
+  std::string out = "{\n";
+  out += "  \"format\": " + Json(kSplineFormat).dump() + ",\n";
+  out += "  \"group\": " + Json(group_name(d.group)).dump() + ",\n";
+  if (d.group == GroupKind::kRn) out += "  \"dim\": " + std::to_string(d.dim) + ",\n";
+  out += "  \"order\": " + std::to_string(d.order) + ",\n";
+  out += "  \"t0_ns\": " + std::to_string(d.t0_ns) + ",\n";
+  out += "  \"dt_ns\": " + std::to_string(d.dt_ns) + ",\n";
+  out += "  \"control_points\": [\n";
+  for (std::size_t m = 0; m < d.control_points.size(); ++m) {
+    out += "    [";
+    for (Eigen::Index c = 0; c < d.control_points[m].size(); ++c) {
+      if (c > 0) out += ", ";
+      out += Json(d.control_points[m](c)).dump();  // shortest round-trip representation
+    }
+    out += m + 1 < d.control_points.size() ? "],\n" : "]\n";
+  }
+  out += "  ]\n}\n";
+  return out;
+}
+
+SplineDescription read_spline_description(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw FileError("cannot open spline file '" + path.string() + "': " + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw FileError("cannot read spline file '" + path.string() + "'");
+  return parse_spline_description(text.str(), path.string());
+}
+
+void write_spline_description(const SplineDescription& d, const std::filesystem::path& path) {
+  const std::string text = format_spline_description(d);
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw FileError("cannot create '" + temporary.string() + "': " + std::strerror(errno));
+    }
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw FileError("cannot write '" + temporary.string() + "'");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw FileError("cannot rename '" + temporary.string() + "' to '" + path.string() + "': " + error.message());
+  }
+}
+
+}  // namespace liespline::io
