@@ -19,5 +19,5 @@ liespline_add_test(test_smoke)
 # I/O layer (spline files) and the command-line tool.
 liespline_add_test(test_io_roundtrip liespline::io)
 liespline_add_test(test_io_errors liespline::io)
-liespline_add_test(test_groups Ceres::ceres GTest::gmock)
+liespline_add_test(test_groups Ceres::ceres)
 liespline_add_test(test_basis)
