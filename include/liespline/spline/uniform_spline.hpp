@@ -152,18 +152,31 @@ class UniformSpline {
   /// differentiate with respect to time (u may be a Jet of the same scalar family).
   template <int MaxDerivative = kValue>
   SplineSample<G, MaxDerivative> evaluate_at(std::size_t index, const Scalar& u) const {
-    const Scalar inv_dt = Scalar(static_cast<double>(kNanosecondsPerSecond) / static_cast<double>(dt_));
+    const Scalar inv_dt = Scalar(inverse_dt_seconds());
     const G* X = points_.data() + index;
     if constexpr (VectorSpaceGroup<G>) {
       return evaluate_vector_segment<MaxDerivative, K>(
           X, uniform_coefficients<MaxDerivative, K>(u, inv_dt));
     } else {
-      std::array<Tangent, K> d;
-      d[0].setZero();
-      for (int j = 1; j < K; ++j) d[j] = increments_[index + j - 1];
       return evaluate_cumulative_segment<MaxDerivative, K>(
-          X[0], d, cumulative_coefficients<MaxDerivative, K>(u, inv_dt));
+          X[0], segment_increments_at(index), cumulative_coefficients<MaxDerivative, K>(u, inv_dt));
     }
+  }
+
+  /// 1/Δt in 1/s: the factor of each time-derivative order.
+  double inverse_dt_seconds() const {
+    return static_cast<double>(kNanosecondsPerSecond) / static_cast<double>(dt_);
+  }
+
+  /// The cached increments of segment `index`: d[j] = Log(X_{index+j−1}⁻¹ X_{index+j}) for
+  /// j = 1 … K−1, d[0] = 0 (the layout of segment_increments), without recomputing any Log.
+  std::array<Tangent, K> segment_increments_at(std::size_t index) const
+    requires(!VectorSpaceGroup<G>)
+  {
+    std::array<Tangent, K> d;
+    d[0].setZero();
+    for (int j = 1; j < K; ++j) d[j] = increments_[index + j - 1];
+    return d;
   }
 
   G value(TimeNs t) const { return evaluate<kValue>(t).value; }
