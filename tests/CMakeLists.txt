@@ -22,3 +22,10 @@ liespline_add_test(test_io_roundtrip liespline::io)
 liespline_add_test(test_io_errors liespline::io)
 liespline_add_test(test_groups Ceres::ceres)
 liespline_add_test(test_basis)
+if(TARGET liespline)
+  liespline_add_test(test_cli liespline::io)
+  target_compile_definitions(test_cli PRIVATE LIESPLINE_CLI_PATH="$<TARGET_FILE:liespline>"
+                             LIESPLINE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples/data"
+                             LIESPLINE_VERSION="${PROJECT_VERSION}")
+  add_dependencies(test_cli liespline)
+endif()

@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand lives in its own source file and registers itself on the app; main() only
+// calls these. A subcommand's work runs from its CLI11 callback and reports bad input by throwing
+// a liespline::Error, which main() turns into a message and exit status 1.
+
+#include <CLI/CLI.hpp>
+
+namespace liespline::cli {
+
+/// `liespline eval SPLINE.json (--times FILE | --rate HZ) [--out FILE]`
+void add_eval_command(CLI::App& app);
+
+}  // namespace liespline::cli
