@@ -15,6 +15,7 @@ function(liespline_add_test name)
 endfunction()
 
 liespline_add_test(test_smoke)
+liespline_add_test(test_spline Ceres::ceres)
 liespline_add_test(test_jacobians Ceres::ceres)
 
 # I/O layer (spline files) and the command-line tool.
