@@ -17,6 +17,7 @@ endfunction()
 liespline_add_test(test_smoke)
 liespline_add_test(test_spline Ceres::ceres)
 liespline_add_test(test_jacobians Ceres::ceres)
+liespline_add_test(test_pose_jacobians)
 
 # I/O layer (spline files) and the command-line tool.
 liespline_add_test(test_io_roundtrip liespline::io)

@@ -29,7 +29,6 @@ namespace liespline {
 
 template <LieGroup G, int K, JacobianRequest Request>
 struct SegmentJacobians {
-  static_assert(Request.highest_quantity() >= 0, "request at least one control-point Jacobian");
   static_assert(!(Request.jerk && Request.time),
                 "the time Jacobian of the jerk needs the fourth derivative, which is not implemented");
 
@@ -117,8 +116,11 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
     A[j] = G::exp(l0 * dj);
     X = X * A[j];
     // Exp(λ(d + δ)) ≈ Exp(λd)·Exp(λ J_r(λd) δ)   (math.md §1.2, eq. 10)    (J0)
-    const Block J = l0 * G::right_jacobian(l0 * dj);
-    local[0][j] = J;
+    Block J;
+    if constexpr (kOrders > 0) {
+      J = l0 * G::right_jacobian(l0 * dj);
+      local[0][j] = J;
+    }
     if constexpr (kMaxDerivative >= kVelocity) {
       const auto adj_inv = A[j].inverse_adjoint_map();  // Adj_{A_j⁻¹}
       const Scalar l1 = lambda(j, 1);
@@ -153,6 +155,7 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
   out.sample.body_velocity = omega;
   out.sample.body_acceleration = omega_dot;
   out.sample.body_jerk = omega_ddot;
+  if constexpr (kOrders == 0) return out;  // an evaluation without Jacobians
 
   // ---- backward pass: move the local Jacobians to the output, chain rule to control points ----
   G tail_inverse = G::identity();  // (A_{j+1}⋯A_{K−1})⁻¹
