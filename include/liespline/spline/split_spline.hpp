@@ -5,6 +5,7 @@
 // position. Parameters of a control point, as in our files: [qx, qy, qz, qw, tx, ty, tz].
 
 #include <cstddef>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -96,7 +97,11 @@ class SplitSpline {
     points.reserve(positions.size());
     for (std::size_t m = 0; m < positions.size(); ++m) {
       if (!positions[m].allFinite()) {
-        throw InvalidControlPoint("position of control point " + std::to_string(m) + " is not finite");
+        std::ostringstream msg;
+        msg.precision(17);
+        msg << "position of control point " << m << " is [" << positions[m].transpose()
+            << "]; every coordinate must be finite";
+        throw InvalidControlPoint(msg.str());
       }
       points.emplace_back(positions[m]);
     }

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -197,7 +198,11 @@ class UniformSpline {
   static void check_finite(const G& X, std::size_t m) {
     if constexpr (detail::is_floating_point_v<Scalar>) {
       if (!X.parameters().allFinite()) {
-        throw InvalidControlPoint("control point " + std::to_string(m) + " has non-finite parameters");
+        std::ostringstream msg;
+        msg.precision(17);
+        msg << "control point " << m << " has parameters [" << X.parameters().transpose()
+            << "]; every parameter must be finite";
+        throw InvalidControlPoint(msg.str());
       }
     }
   }
