@@ -16,6 +16,7 @@ endfunction()
 
 liespline_add_test(test_smoke)
 liespline_add_test(test_spline Ceres::ceres)
+liespline_add_test(test_spline_api)
 liespline_add_test(test_jacobians Ceres::ceres)
 liespline_add_test(test_pose_jacobians)
 
