@@ -25,6 +25,11 @@ liespline_add_test(test_io_roundtrip liespline::io)
 liespline_add_test(test_io_errors liespline::io)
 liespline_add_test(test_groups Ceres::ceres)
 liespline_add_test(test_basis)
+
+# Ceres layer: manifolds, cost functions, trajectory estimation.
+if(TARGET liespline::ceres)
+  liespline_add_test(test_ceres_manifolds liespline::ceres GTest::gmock)
+endif()
 if(TARGET liespline)
   liespline_add_test(test_cli liespline::io)
   target_compile_definitions(test_cli PRIVATE LIESPLINE_CLI_PATH="$<TARGET_FILE:liespline>"

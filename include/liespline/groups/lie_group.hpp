@@ -49,7 +49,11 @@ concept LieGroup = requires(const G& X, const typename G::Tangent& a,
   { G::hat(a) };
   { X.matrix() };
   { X.parameters() } -> std::same_as<typename G::Parameters>;
-  { G::from_parameters(p) } -> std::same_as<G>;
+  // ∂ parameters(X·Exp(δ))/∂δ and ∂ Log(X⁻¹·Y)/∂ parameters(Y), both at the identity increment.
+  { X.plus_jacobian() } -> std::same_as<typename G::PlusJacobian>;
+  { X.minus_jacobian() } -> std::same_as<typename G::MinusJacobian>;
+  { G::from_parameters(p) } -> std::same_as<G>;            // checked: throws off the group
+  { G::from_parameters_projected(p) } -> std::same_as<G>;  // projected onto the group
 };
 
 /// Groups whose composition is vector addition (R^n): Exp is the identity map, Adj = 𝟙 and the

@@ -36,6 +36,7 @@ class Rn {
 
   static Rn identity() { return Rn(); }
   static Rn from_parameters(const Parameters& p) { return Rn(p); }
+  static Rn from_parameters_projected(const Parameters& p) { return Rn(p); }
   Parameters parameters() const { return x_; }
   const Tangent& vector() const { return x_; }
 
@@ -77,6 +78,11 @@ class Rn {
   static Jacobian right_jacobian_inverse(const Tangent&) { return Jacobian::Identity(); }
   static Jacobian left_jacobian(const Tangent&) { return Jacobian::Identity(); }
   static Jacobian left_jacobian_inverse(const Tangent&) { return Jacobian::Identity(); }
+
+  using PlusJacobian = Jacobian;
+  using MinusJacobian = Jacobian;
+  PlusJacobian plus_jacobian() const { return Jacobian::Identity(); }
+  MinusJacobian minus_jacobian() const { return Jacobian::Identity(); }
 
  private:
   struct Unchecked {};

@@ -47,6 +47,10 @@ class SE3 {
   static SE3 from_parameters(const Parameters& p) {
     return SE3(Rotation::from_parameters(p.template head<4>()), p.template tail<3>());
   }
+  /// Projects ambient parameters onto the group (normalises the quaternion part).
+  static SE3 from_parameters_projected(const Parameters& p) {
+    return SE3(Rotation::from_parameters_projected(p.template head<4>()), p.template tail<3>());
+  }
   Parameters parameters() const {
     Parameters p;
     p << rotation_.parameters(), translation_;
@@ -169,6 +173,24 @@ class SE3 {
     return out;
   }
   static Jacobian right_jacobian(const Tangent& xi) { return left_jacobian(-xi); }
+
+  // ----- parameter Jacobians (for manifolds over the [q, t] layout) -----
+  using PlusJacobian = Eigen::Matrix<Scalar, 7, 6>;
+  using MinusJacobian = Eigen::Matrix<Scalar, 6, 7>;
+  /// ∂ parameters(X·Exp(δ))/∂δ at δ = 0, δ = (ρ, φ): q moves like SO(3), t by R·ρ.
+  PlusJacobian plus_jacobian() const {
+    PlusJacobian J = PlusJacobian::Zero();
+    J.template block<4, 3>(0, 3) = rotation_.plus_jacobian();
+    J.template block<3, 3>(4, 0) = rotation_.matrix();
+    return J;
+  }
+  /// ∂ Log(X⁻¹·Y)/∂ parameters(Y) at Y = X: ρ = Rᵀ dt, φ as SO(3). Left inverse of plus_jacobian().
+  MinusJacobian minus_jacobian() const {
+    MinusJacobian J = MinusJacobian::Zero();
+    J.template block<3, 3>(0, 4) = rotation_.matrix().transpose();
+    J.template block<3, 4>(3, 0) = rotation_.minus_jacobian();
+    return J;
+  }
   static Jacobian right_jacobian_inverse(const Tangent& xi) { return left_jacobian_inverse(-xi); }
 
  private:

@@ -46,6 +46,18 @@ class SO3 {
   /// Parameters [qx, qy, qz, qw], checked like the quaternion constructor.
   static SO3 from_parameters(const Parameters& p) { return SO3(Unchecked{}, checked_unit(p)); }
 
+  /// Projects ambient parameters onto the group (normalises the quaternion), as a manifold's
+  /// Plus/Minus must for points Ceres moves off the unit sphere. Throws InvalidControlPoint only
+  /// for non-finite or (near-)zero quaternions.
+  static SO3 from_parameters_projected(const Parameters& p) {
+    if constexpr (detail::is_floating_point_v<Scalar>) {
+      if (!p.allFinite() || !(p.norm() > Scalar(1e-12))) {
+        throw InvalidControlPoint("quaternion cannot be normalised: it is zero or not finite");
+      }
+    }
+    return SO3(Unchecked{}, Parameters(p / p.norm()));
+  }
+
   /// A rotation from a rotation matrix (re-orthonormalised through the quaternion).
   static SO3 from_matrix(const Matrix& R) { return SO3(Quaternion(R).normalized()); }
 
@@ -150,6 +162,25 @@ class SO3 {
     }
     const Matrix X = hat(x);
     return Jacobian::Identity() + Scalar(0.5) * X + c * X * X;
+  }
+
+  // ----- parameter Jacobians (for manifolds over the [qx, qy, qz, qw] layout) -----
+  using PlusJacobian = Eigen::Matrix<Scalar, 4, 3>;
+  using MinusJacobian = Eigen::Matrix<Scalar, 3, 4>;
+  /// ∂ parameters(X·Exp(δ))/∂δ at δ = 0: q ⊗ (δ/2, 0) gives ½ [[w𝟙 + q_v∧], [−q_vᵀ]].
+  PlusJacobian plus_jacobian() const {
+    PlusJacobian J;
+    J.template topRows<3>() = Scalar(0.5) * (q_.w() * Matrix::Identity() + hat(q_.vec()));
+    J.template bottomRows<1>() = Scalar(-0.5) * q_.vec().transpose();
+    return J;
+  }
+  /// ∂ Log(X⁻¹·Y)/∂ parameters(Y) at Y = X: 2·vec(q* ⊗ dq) gives 2 [w𝟙 − q_v∧, −q_v].
+  /// It is a left inverse of plus_jacobian().
+  MinusJacobian minus_jacobian() const {
+    MinusJacobian J;
+    J.template leftCols<3>() = Scalar(2) * (q_.w() * Matrix::Identity() - hat(q_.vec()));
+    J.template rightCols<1>() = Scalar(-2) * q_.vec();
+    return J;
   }
 
   static Jacobian left_jacobian(const Tangent& x) { return right_jacobian(-x); }
