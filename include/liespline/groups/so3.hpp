@@ -233,8 +233,10 @@ class SO3 {
         std::ostringstream msg;
         msg.precision(17);
         msg << "quaternion [qx,qy,qz,qw] = [" << c(0) << ", " << c(1) << ", " << c(2) << ", "
-            << c(3) << "] has norm " << norm << "; a rotation needs a finite quaternion with norm in [1 - "
-            << kUnitNormTolerance << ", 1 + " << kUnitNormTolerance << "]";
+            << c(3) << "] has norm " << norm;
+        msg.precision(6);  // the tolerance reads 1e-06, not its binary expansion
+        msg << "; a rotation needs a finite quaternion with norm in [1 - " << kUnitNormTolerance
+            << ", 1 + " << kUnitNormTolerance << "]";
         throw InvalidControlPoint(msg.str());
       }
       // Rescaling a quaternion that is unit up to rounding only perturbs its last bits and would
