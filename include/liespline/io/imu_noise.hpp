@@ -1,0 +1,45 @@
+#pragma once
+// The IMU noise model of a EuRoC / Kalibr sensor.yaml (continuous-time densities, as Kalibr and
+// EuRoC define them) and the sensor's extrinsics T_BS.
+//
+// No YAML library is used: the reader parses the subset these files use and rejects the rest
+// with a clear message — an optional first line "%YAML:1.0" (OpenCV/Kimera) or "%YAML 1.x", an
+// optional "---", '#' comments (whole-line or after a value), top-level "key: value" scalars
+// (plain or quoted), and one level of nested "key: value" lines under a key such as
+//
+//   T_BS:                      (an OpenCV tag "!!opencv-matrix" after the colon is accepted)
+//     cols: 4
+//     rows: 4
+//     data: [1.0, 0.0, 0.0, 0.0,      <- a flow list may span lines
+//            ...]
+//
+// Unsupported (an error naming line and column): tabs in indentation, block lists ("- x"),
+// flow maps ("{...}"), anchors/aliases, block scalars ("|", ">"), deeper nesting, more than one
+// document. Unknown keys (sensor_type, comment, rostopic, ...) are ignored.
+
+#include <filesystem>
+#include <istream>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace liespline::io {
+
+struct ImuNoise {
+  double gyroscope_noise_density = 0.0;      ///< [rad / s / sqrt(Hz)]  (gyro white noise)
+  double gyroscope_random_walk = 0.0;        ///< [rad / s^2 / sqrt(Hz)] (gyro bias diffusion)
+  double accelerometer_noise_density = 0.0;  ///< [m / s^2 / sqrt(Hz)]  (accel white noise)
+  double accelerometer_random_walk = 0.0;    ///< [m / s^3 / sqrt(Hz)]  (accel bias diffusion)
+  double rate_hz = 0.0;                      ///< "rate_hz" (EuRoC) or "update_rate" (Kalibr)
+  std::optional<Eigen::Matrix4d> T_BS;       ///< sensor → body; absent in Kalibr's imu.yaml
+};
+
+/// Throws TextFormatError (source:line:column, the text, what was expected) for YAML outside the
+/// subset above, duplicate keys, a missing noise key or rate, a value that is not a finite
+/// positive number, or a T_BS that is not 4×4 with 16 finite values, bottom row (0, 0, 0, 1) and
+/// an orthonormal rotation block (1e-6). FileError if the file cannot be read.
+ImuNoise read_imu_noise(std::istream& in, const std::string& source);
+ImuNoise read_imu_noise(const std::filesystem::path& path);
+
+}  // namespace liespline::io
