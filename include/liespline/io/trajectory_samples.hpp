@@ -4,24 +4,15 @@
 
 #include <Eigen/Core>
 
+#include "liespline/core/samples.hpp"
 #include "liespline/core/time.hpp"
 #include "liespline/groups/so3.hpp"
 
 namespace liespline::io {
 
-/// A pose at a time: rotation and position of the body (sensor) frame in the world frame.
-struct PoseSample {
-  TimeNs t_ns = 0;
-  SO3d rotation;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();
-};
-
-/// One IMU reading in the IMU frame: angular rate [rad/s] and specific force [m/s²], raw.
-struct ImuSample {
-  TimeNs t_ns = 0;
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
-};
+// The pose and IMU samples are core types, shared with the fitter and the simulator.
+using liespline::ImuSample;
+using liespline::PoseSample;
 
 /// A row of EuRoC's state_groundtruth_estimate0: pose q_RS / p_RS_R, velocity v_RS_R (world
 /// frame R) and the gyro and accelerometer biases (IMU frame S).
