@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -183,10 +184,58 @@ class SO3 {
     return J;
   }
 
+  // ----- fused pairs for the spline Jacobians (one set of transcendentals each) -----
+  /// Exp(x) and J_r(x) = 𝟙 − a x∧ + b x∧² from one sincos, with x∧² = x xᵀ − θ² 𝟙.
+  static std::pair<SO3, Jacobian> exp_and_right_jacobian(const Tangent& x) {
+    const ExpWithJacobian e = exp_with_jacobian(x);
+    Jacobian J = e.b * x * x.transpose() - e.a * hat(x);
+    J.diagonal().array() += Scalar(1) - e.b * x.squaredNorm();
+    return {e.rotation, J};
+  }
+
+  /// Log(R) and J_r⁻¹(Log R): with q = ±(cos θ/2, sin(θ/2)·axis) the coefficient of (73) is
+  /// 1/θ² − cot(θ/2)/(2θ) and cot(θ/2) = |w|/|v|, so Log's atan2 is the only transcendental.
+  std::pair<Tangent, Jacobian> log_and_right_jacobian_inverse() const {
+    using std::atan2;
+    using std::sqrt;
+    const Scalar n_sq = q_.vec().squaredNorm();
+    if (n_sq < Scalar(0.25 * detail::jacobian_series_angle<Scalar>() * detail::jacobian_series_angle<Scalar>())) {
+      const Tangent d = log();  // θ below the series angle: both from their series
+      return {d, right_jacobian_inverse(d)};
+    }
+    const Scalar w = q_.w() < Scalar(0) ? -q_.w() : q_.w();  // q ~ −q: angle in [0, π]
+    const Scalar n = sqrt(n_sq);
+    const Scalar theta = Scalar(2) * atan2(n, w);
+    const Tangent d = (q_.w() < Scalar(0) ? -theta / n : theta / n) * q_.vec();
+    return {d, right_jacobian_inverse_from_half_angle(d, theta, w, n)};
+  }
+
+  /// J_r⁻¹(d) for d = Log(R) already known (e.g. a cached spline increment), from the
+  /// quaternion as above: no trigonometric call at all.
+  Jacobian right_jacobian_inverse_of_log(const Tangent& d) const {
+    using std::sqrt;
+    const Scalar theta_sq = d.squaredNorm();
+    if (theta_sq < Scalar(detail::jacobian_series_angle<Scalar>() * detail::jacobian_series_angle<Scalar>())) {
+      return right_jacobian_inverse(d);
+    }
+    const Scalar w = q_.w() < Scalar(0) ? -q_.w() : q_.w();
+    return right_jacobian_inverse_from_half_angle(d, sqrt(theta_sq), w, q_.vec().norm());
+  }
+
   static Jacobian left_jacobian(const Tangent& x) { return right_jacobian(-x); }
   static Jacobian left_jacobian_inverse(const Tangent& x) { return right_jacobian_inverse(-x); }
 
  private:
+  /// (73) with cot(θ/2) = cos_half/sin_half, and x∧² = x xᵀ − θ² 𝟙.
+  static Jacobian right_jacobian_inverse_from_half_angle(const Tangent& d, const Scalar& theta,
+                                                         const Scalar& cos_half, const Scalar& sin_half) {
+    const Scalar theta_sq = theta * theta;
+    const Scalar c = Scalar(1) / theta_sq - cos_half / (Scalar(2) * theta * sin_half);
+    Jacobian J = c * d * d.transpose() + Scalar(0.5) * hat(d);
+    J.diagonal().array() += Scalar(1) - c * theta_sq;
+    return J;
+  }
+
   /// cos(θ/2) and sin(θ/2)/θ, with Taylor series near θ = 0 (no sqrt there, so Jets stay finite).
   struct HalfAngle {
     Scalar cos_half;
