@@ -73,6 +73,15 @@ Eigen::Matrix<double, 3, 6> split_fd(const SplitSpline<K>& spline, std::size_t c
   return J;
 }
 
+/// The three pose blocks of control point m against their finite differences v, a, f.
+template <class PoseJac>
+void expect_pose_blocks_near(const PoseJac& jac, int m, const Mat36& v, const Mat36& a, const Mat36& f,
+                             double abs_tol, TimeNs t) {
+  EXPECT_TRUE(matrices_near(jac.linear_velocity[m], v, kFdRelTol, abs_tol)) << "block " << m << " t " << t;
+  EXPECT_TRUE(matrices_near(jac.linear_acceleration[m], a, kFdRelTol, abs_tol)) << "block " << m << " t " << t;
+  EXPECT_TRUE(matrices_near(jac.specific_force[m], f, kFdRelTol, abs_tol)) << "block " << m << " t " << t;
+}
+
 template <class Int>
 class PoseJacobianTest : public ::testing::Test {};
 using Orders = ::testing::Types<std::integral_constant<int, 3>, std::integral_constant<int, 4>,
@@ -138,9 +147,7 @@ TYPED_TEST(PoseJacobianTest, SplitPoseQuantitiesMatchFiniteDifferences) {
         const Mat36 a = split_fd(spline, c, [&](const auto& s) { return kinematics(s).world_linear_acceleration; });
         const Mat36 f = split_fd(spline, c, [&](const auto& s) { return kinematics(s).specific_force(kGravity); });
         const double tol = kFdAbsTol * (1.0 + f.cwiseAbs().maxCoeff());
-        EXPECT_TRUE(matrices_near(jac.linear_velocity[m], v, kFdRelTol, tol)) << "block " << m << " t " << t;
-        EXPECT_TRUE(matrices_near(jac.linear_acceleration[m], a, kFdRelTol, tol)) << "block " << m << " t " << t;
-        EXPECT_TRUE(matrices_near(jac.specific_force[m], f, kFdRelTol, tol)) << "block " << m << " t " << t;
+        expect_pose_blocks_near(jac, m, v, a, f, tol, t);
       }
     }
   }
@@ -166,9 +173,7 @@ TYPED_TEST(PoseJacobianTest, Se3PoseQuantitiesMatchFiniteDifferences) {
         const Mat36 a = test::manifold_fd([&](const SE3d& Y) { return kinematics_with(Y).world_linear_acceleration; }, X);
         const Mat36 f = test::manifold_fd([&](const SE3d& Y) { return kinematics_with(Y).specific_force(kGravity); }, X);
         const double tol = kFdAbsTol * (1.0 + a.cwiseAbs().maxCoeff());
-        EXPECT_TRUE(matrices_near(jac.linear_velocity[m], v, kFdRelTol, tol)) << "block " << m << " t " << t;
-        EXPECT_TRUE(matrices_near(jac.linear_acceleration[m], a, kFdRelTol, tol)) << "block " << m << " t " << t;
-        EXPECT_TRUE(matrices_near(jac.specific_force[m], f, kFdRelTol, tol)) << "block " << m << " t " << t;
+        expect_pose_blocks_near(jac, m, v, a, f, tol, t);
       }
     }
   }

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstddef>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -78,6 +79,47 @@ struct SegmentJacobians {
 
 namespace detail {
 
+/// Exp(x) and J_r(x), fused where the group offers it (one sin/cos for SO(3)).
+template <LieGroup G>
+std::pair<G, typename G::Jacobian> exp_and_right_jacobian(const typename G::Tangent& x) {
+  if constexpr (requires { G::exp_and_right_jacobian(x); }) {
+    return G::exp_and_right_jacobian(x);
+  } else {
+    return {G::exp(x), G::right_jacobian(x)};
+  }
+}
+
+/// d = Log(E) and J_r⁻¹(d), fused where the group offers it (SO(3): no trigonometric call).
+template <LieGroup G>
+std::pair<typename G::Tangent, typename G::Jacobian> log_and_right_jacobian_inverse(const G& E) {
+  if constexpr (requires { E.log_and_right_jacobian_inverse(); }) {
+    return E.log_and_right_jacobian_inverse();
+  } else {
+    const typename G::Tangent d = E.log();
+    return {d, G::right_jacobian_inverse(d)};
+  }
+}
+
+/// J_r⁻¹(d_j) for a known (cached) d_j = Log(X_{j−1}⁻¹X_j): from the increment itself where
+/// that is cheaper than from d_j.
+template <LieGroup G>
+typename G::Jacobian increment_right_jacobian_inverse(const G& X_prev, const G& X_next,
+                                                      const typename G::Tangent& d) {
+  if constexpr (requires { X_prev.right_jacobian_inverse_of_log(d); }) {
+    return (X_prev.inverse() * X_next).right_jacobian_inverse_of_log(d);
+  } else {
+    return G::right_jacobian_inverse(d);
+  }
+}
+
+/// ad(a)·M column by column through the bracket, cheaper than forming ad(a) (SO(3): 3 crosses).
+template <LieGroup G, class Matrix>
+typename G::Jacobian ad_times(const typename G::Tangent& a, const Matrix& M) {
+  typename G::Jacobian out;
+  for (int c = 0; c < G::DoF; ++c) out.col(c) = G::bracket(a, M.col(c));
+  return out;
+}
+
 /// Calls f.template operator()<N>() for N = 0 … Count−1.
 template <int Count, class F>
 void for_each_order(F&& f) {
@@ -88,11 +130,12 @@ void for_each_order(F&& f) {
 
 }  // namespace detail
 
-/// Jacobians of a cumulative segment from its first control point X_0 = X_i, the increments
-/// d[j] = Log(X_{i+j−1}⁻¹ X_{i+j}) (d[0] unused; pass a spline's cached ones) and λ(u).
+/// Jacobians of a cumulative segment from its control points X[0 … K−1], their increments
+/// d[j] = Log(X[j−1]⁻¹ X[j]) with right_inv[j] = J_r⁻¹(d[j]) (index 0 unused) and λ(u).
 template <JacobianRequest Request, int K, LieGroup G>
 SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
-    const G& X_0, const std::array<typename G::Tangent, K>& d,
+    const G* X_support, const std::array<typename G::Tangent, K>& d,
+    const std::array<typename G::Jacobian, K>& right_inv,
     const BasisCoefficients<typename G::Scalar, K, Request.derivatives_needed()>& lambda) {
   using Result = SegmentJacobians<G, K, Request>;
   using Scalar = typename G::Scalar;
@@ -108,26 +151,29 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
   // local[n][j] = ∂ω^(j+1)/∂d_j of derivative order n (n = 0: the value increment λ_j J_r(λ_j d_j)).
   std::array<G, K> A;  // A[j] = Exp(λ_j d_j)
   std::array<std::array<Block, K>, kOrders> local;
-  G X = X_0;
+  G X = X_support[0];
   Tangent omega = Tangent::Zero(), omega_dot = Tangent::Zero(), omega_ddot = Tangent::Zero();
   for (int j = 1; j < K; ++j) {
     const Tangent& dj = d[j];
     const Scalar l0 = lambda(j, 0);
-    A[j] = G::exp(l0 * dj);
-    X = X * A[j];
     // Exp(λ(d + δ)) ≈ Exp(λd)·Exp(λ J_r(λd) δ)   (math.md §1.2, eq. 10)    (J0)
     Block J;
     if constexpr (kOrders > 0) {
-      J = l0 * G::right_jacobian(l0 * dj);
+      auto [A_j, J_r] = detail::exp_and_right_jacobian<G>(l0 * dj);
+      A[j] = A_j;
+      J = l0 * J_r;
       local[0][j] = J;
+    } else {
+      A[j] = G::exp(l0 * dj);
     }
+    X = X * A[j];
     if constexpr (kMaxDerivative >= kVelocity) {
       const auto adj_inv = A[j].inverse_adjoint_map();  // Adj_{A_j⁻¹}
       const Scalar l1 = lambda(j, 1);
       const Tangent y1 = adj_inv * omega;  // Adj_{A_j⁻¹} ω^(j)
       omega = y1 + l1 * dj;
       // ∂(Adj_{A_j⁻¹} y)/∂d_j = ad(Adj_{A_j⁻¹} y)·J  (generalises eq. 51)        (J1)
-      if constexpr (kOrders > 1) local[1][j] = G::ad(y1) * J + l1 * identity;
+      if constexpr (kOrders > 1) local[1][j] = detail::ad_times<G>(y1, J) + l1 * identity;
       if constexpr (kMaxDerivative >= kAcceleration) {
         const Scalar l2 = lambda(j, 2);
         const Tangent y2 = adj_inv * omega_dot;
@@ -135,8 +181,8 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
         omega_dot = y2 + l2 * dj + l1 * omega_d;
         Block d_omega_d;  // ∂[ω^(j+1), d_j]/∂d_j = ad(ω^(j+1)) − ad(d_j)·∂ω^(j+1)/∂d_j
         if constexpr (kOrders > 2) {
-          d_omega_d = G::ad(omega) - G::ad(dj) * local[1][j];
-          local[2][j] = G::ad(y2) * J + l2 * identity + l1 * d_omega_d;  // (J2)
+          d_omega_d = G::ad(omega) - detail::ad_times<G>(dj, local[1][j]);
+          local[2][j] = detail::ad_times<G>(y2, J) + l2 * identity + l1 * d_omega_d;  // (J2)
         }
         if constexpr (kMaxDerivative >= kJerk) {
           const Scalar l3 = lambda(j, 3);
@@ -145,7 +191,7 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
           omega_ddot = y3 + l3 * dj + G::bracket(z, dj);  // (75)
           if constexpr (kOrders > 3) {
             const Block dz = l2 * local[1][j] + Scalar(2) * l1 * local[2][j] - l1 * l1 * d_omega_d;
-            local[3][j] = G::ad(y3) * J + l3 * identity + G::ad(z) - G::ad(dj) * dz;  // (J3)
+            local[3][j] = detail::ad_times<G>(y3, J) + l3 * identity + G::ad(z) - detail::ad_times<G>(dj, dz);  // (J3)
           }
         }
       }
@@ -163,24 +209,26 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
   Tangent s = Tangent::Zero();     // s_j: body velocity of the tail A_{j+1}⋯A_{K−1}   (94)
   Tangent s_dot = Tangent::Zero(); // ṡ_j: its body acceleration
   for (int j = K - 1; j >= 1; --j) {
-    const Block right_inv = G::right_jacobian_inverse(d[j]);  //  ∂d_j/∂X_{i+j}
-    const Block left_inv = G::left_jacobian_inverse(d[j]);    // −∂d_j/∂X_{i+j−1}
+    // −∂d_j/∂X_{i+j−1} = J_l⁻¹(d_j) = J_r⁻¹(d_j)·Adj_{Exp(−d_j)}, Exp(−d_j) = X_{i+j}⁻¹X_{i+j−1}:
+    // one adjoint instead of a second inverse Jacobian.
+    const Block adj_back = (X_support[j].inverse() * X_support[j - 1]).adjoint();
     std::array<Block, kOrders> g;                              // g[n] = ∂(order n)/∂d_j
     if constexpr (Request.value) g[0] = P * local[0][j];  // (T0)
     if constexpr (kOrders > 1) g[1] = P * local[1][j];    // (T1)
     if constexpr (kOrders > 2) {
-      const Block ad_s = G::ad(s);
-      g[2] = P * local[2][j] - ad_s * g[1];  // (T2) = eq. (59)/(92) with l = k
+      const Block ad_s_g1 = detail::ad_times<G>(s, g[1]);
+      g[2] = P * local[2][j] - ad_s_g1;  // (T2) = eq. (59)/(92) with l = k
       if constexpr (kOrders > 3)
-        g[3] = P * local[3][j] - Scalar(2) * ad_s * g[2] - (ad_s * ad_s + G::ad(s_dot)) * g[1];  // (T3)
+        g[3] = P * local[3][j] - Scalar(2) * detail::ad_times<G>(s, g[2]) - detail::ad_times<G>(s, ad_s_g1) -
+               detail::ad_times<G>(s_dot, g[1]);  // (T3)
     }
     detail::for_each_order<kOrders>([&]<int N>() {
       if constexpr (Request.quantity(N)) {
         auto& blocks = out.template blocks_of_order<N>();
-        const Block from_right = g[N] * right_inv;  // (C)
+        const Block from_right = g[N] * right_inv[j];  // ∂d_j/∂X_{i+j} = J_r⁻¹(d_j)   (C)
         if (j == K - 1) blocks[j] = from_right;
         else blocks[j] += from_right;
-        blocks[j - 1] = -g[N] * left_inv;
+        blocks[j - 1] = -from_right * adj_back;
       }
     });
     if (j > 1 || Request.value) {  // step the tail to j − 1 (P_0 is the value's direct term)
@@ -222,8 +270,12 @@ SegmentJacobians<G, K, Request> segment_jacobians(const G* X, const typename G::
   if constexpr (VectorSpaceGroup<G>) {
     return vector_segment_jacobians<Request, K>(X, uniform_coefficients<kMaxDerivative, K>(u, inv_dt));
   } else {
-    return cumulative_segment_jacobians<Request, K>(
-        X[0], segment_increments<K>(X), cumulative_coefficients<kMaxDerivative, K>(u, inv_dt));
+    std::array<typename G::Tangent, K> d;
+    std::array<typename G::Jacobian, K> right_inv;
+    d[0].setZero();
+    for (int j = 1; j < K; ++j) std::tie(d[j], right_inv[j]) = detail::log_and_right_jacobian_inverse(X[j - 1].inverse() * X[j]);
+    return cumulative_segment_jacobians<Request, K>(X, d, right_inv,
+                                                    cumulative_coefficients<kMaxDerivative, K>(u, inv_dt));
   }
 }
 

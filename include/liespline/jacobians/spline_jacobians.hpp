@@ -37,9 +37,12 @@ SegmentJacobians<G, K, Request> evaluate_with_jacobians_at(const UniformSpline<G
       return vector_segment_jacobians<Request, K>(spline.control_points().data() + index,
                                                   uniform_coefficients<kMaxDerivative, K>(u, inv_dt));
     } else {
-      return cumulative_segment_jacobians<Request, K>(
-          spline.control_points()[index], spline.segment_increments_at(index),
-          cumulative_coefficients<kMaxDerivative, K>(u, inv_dt));
+      const G* X = spline.control_points().data() + index;
+      const std::array<typename G::Tangent, K> d = spline.segment_increments_at(index);
+      std::array<typename G::Jacobian, K> right_inv;
+      for (int j = 1; j < K; ++j) right_inv[j] = detail::increment_right_jacobian_inverse(X[j - 1], X[j], d[j]);
+      return cumulative_segment_jacobians<Request, K>(X, d, right_inv,
+                                                      cumulative_coefficients<kMaxDerivative, K>(u, inv_dt));
     }
   }();
   out.first_index = index;
@@ -64,7 +67,7 @@ struct SplitJacobians {
 };
 
 /// One split segment from its K raw rotations R[0 … K−1] and positions p[0 … K−1].
-template <JacobianRequest RotationRequest, JacobianRequest PositionRequest = RotationRequest, int K,
+template <JacobianRequest RotationRequest, int K, JacobianRequest PositionRequest = RotationRequest,
           class Scalar>
 SplitJacobians<K, RotationRequest, PositionRequest, Scalar> split_segment_jacobians(
     const SO3<Scalar>* R, const Rn<Scalar, 3>* p, const Scalar& u, const Scalar& inv_dt) {
