@@ -23,6 +23,8 @@ liespline_add_test(test_pose_jacobians)
 # I/O layer (spline files) and the command-line tool.
 liespline_add_test(test_io_roundtrip liespline::io)
 liespline_add_test(test_io_errors liespline::io)
+liespline_add_test(test_readers liespline::io)
+liespline_add_test(test_readers_data liespline::io)
 liespline_add_test(test_groups Ceres::ceres)
 liespline_add_test(test_basis)
 

@@ -59,8 +59,7 @@ CsvTimeSeries read_csv_columns(std::istream& in, const std::string& source, cons
     series.value_columns.push_back(header[value_indices.back()]);
   }
 
-  const std::string layout = std::to_string(header.size()) + " columns as named in the header on line " +
-                             std::to_string(header_line);
+  const std::string layout = "the columns named in the header on line " + std::to_string(header_line);
   const detail::RowFormat format{header.size(), layout, time_index, selection.time_unit};
   std::vector<double> values;  // row-major while reading; copied into the matrix at the end
   std::vector<double> row(value_indices.size());

@@ -176,11 +176,13 @@ void TextLineReader::require_field_count(std::size_t expected, std::string_view 
                    std::to_string(expected) + ": " + std::string(layout));
 }
 
-double TextLineReader::finite_number(const TextField& field, std::string_view name) const {
+double TextLineReader::finite_number(const TextField& field, std::string_view name,
+                                     std::string_view name_suffix) const {
   const Parsed<double> number = parse_number_text(field.text);
-  if (!number.ok()) fail(field, std::string(name) + ": " + number.error);
+  const auto named = [&] { return std::string(name) + std::string(name_suffix) + ": "; };
+  if (!number.ok()) fail(field, named() + number.error);
   if (!std::isfinite(number.value)) {
-    fail(field, std::string(name) + ": " + quoted_excerpt(field.text) + " is not finite; expected a finite number");
+    fail(field, named() + quoted_excerpt(field.text) + " is not finite; expected a finite number");
   }
   return number.value;
 }

@@ -68,7 +68,7 @@ void check_optional_header(TextLineReader& reader, const RowFormat& format, std:
 Eigen::Vector3d vector3(const TextLineReader& reader, std::size_t first, std::string_view prefix) {
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i) {
-    v(i) = reader.finite_number(reader.fields()[first + std::size_t(i)], std::string(prefix) + "xyz"[i]);
+    v(i) = reader.finite_number(reader.fields()[first + std::size_t(i)], prefix, std::string_view("xyz").substr(i, 1));
   }
   return v;
 }

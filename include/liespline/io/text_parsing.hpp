@@ -91,8 +91,9 @@ class TextLineReader {
   /// Requires exactly `expected` fields; `layout` describes them ("timestamp tx ty tz qx qy qz qw").
   void require_field_count(std::size_t expected, std::string_view layout) const;
 
-  /// The field as a finite double; `name` says what it is ("tx"). Throws otherwise.
-  double finite_number(const TextField& field, std::string_view name) const;
+  /// The field as a finite double; name + name_suffix says what it is ("t" "x"), joined only
+  /// for the message. Throws otherwise.
+  double finite_number(const TextField& field, std::string_view name, std::string_view name_suffix = {}) const;
   /// The field as a time in `unit`; throws naming the text and the accepted syntax.
   TimeNs time(const TextField& field, TimeUnit unit) const;
 
