@@ -392,6 +392,13 @@ TEST(CsvColumns, SelectsColumnsByNameWithOrWithoutUnit) {
   EXPECT_EQ(series.values.row(1), Eigen::RowVector3d(6.5, 4, 5));
 }
 
+TEST(CsvColumns, ByteOrderMarkAndHeaderWithoutHash) {
+  std::istringstream in("\xEF\xBB\xBFtime [ns],x\r\n5,1.5\r\n");
+  const auto series = io::read_csv_columns(in, "bom.csv", {"time", io::TimeUnit::kNanoseconds, {"x"}});
+  EXPECT_EQ(series.t_ns, std::vector<TimeNs>{5});
+  EXPECT_EQ(series.values(0, 0), 1.5);
+}
+
 TEST(CsvColumns, ErrorsNameLineColumnAndTheHeader) {
   const std::string header = "time_ns,a,b [m],b [s]\n";
   const auto read = [&](const std::string& body, io::CsvColumnSelection selection, io::ReadOptions options = {}) {
@@ -463,6 +470,36 @@ TEST(ImuNoise, ReadsTheEurocSubsetWithOpenCvDirective) {
   Eigen::Matrix4d expected;
   expected << 0, -1, 0, 0.5, 1, 0, 0, -0.25, 0, 0, 1, 2, 0, 0, 0, 1;
   EXPECT_EQ(*noise.T_BS, expected);
+}
+
+TEST(ImuNoise, WriterReaderRoundTripIsExact) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> positive(1e-7, 1e3);
+  for (int trial = 0; trial < 20; ++trial) {
+    io::ImuNoise noise{positive(rng), positive(rng), positive(rng), positive(rng), positive(rng), std::nullopt};
+    if (trial % 2 == 0) {
+      Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+      T.topLeftCorner<3, 3>() = random_rotation(rng).matrix();
+      T.topRightCorner<3, 1>() = random_vector3(rng);
+      noise.T_BS = T;
+    }
+    std::ostringstream out;
+    io::write_imu_noise(out, noise);
+    ASSERT_EQ(out.str().rfind("%YAML:1.0\n", 0), 0u);
+    const io::ImuNoise read = imu_noise(out.str());
+    EXPECT_EQ(read.gyroscope_noise_density, noise.gyroscope_noise_density);
+    EXPECT_EQ(read.gyroscope_random_walk, noise.gyroscope_random_walk);
+    EXPECT_EQ(read.accelerometer_noise_density, noise.accelerometer_noise_density);
+    EXPECT_EQ(read.accelerometer_random_walk, noise.accelerometer_random_walk);
+    EXPECT_EQ(read.rate_hz, noise.rate_hz);
+    ASSERT_EQ(read.T_BS.has_value(), noise.T_BS.has_value());
+    if (noise.T_BS) EXPECT_EQ(*read.T_BS, *noise.T_BS);
+  }
+  std::ostringstream out;
+  EXPECT_THROW(io::write_imu_noise(out, io::ImuNoise{}), InvalidArgument);  // zero densities
+  io::ImuNoise skewed{1, 1, 1, 1, 200, Eigen::Matrix4d::Identity()};
+  (*skewed.T_BS)(0, 1) = 0.5;
+  EXPECT_THROW(io::write_imu_noise(out, skewed), InvalidArgument);
 }
 
 TEST(ImuNoise, KalibrStyleWithoutTransformAndWithTagAndDocumentMarkers) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -256,6 +257,18 @@ double positive_value(const std::string& source, const YamlEntry& entry) {
   return x;
 }
 
+// Why T is not a rigid transform (bottom row, rotation block), or empty if it is one.
+std::string rigid_transform_problem(const Eigen::Matrix4d& T) {
+  if (T.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) return "T_BS bottom row is not (0, 0, 0, 1); expected a rigid transform";
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  const double orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(orthonormality <= 1e-6) || !(R.determinant() > 0.0)) {
+    return "T_BS rotation block is not a rotation (|R^T R - I| = " + format_double(orthonormality) +
+           ", tolerance 1e-6, det must be +1)";
+  }
+  return {};
+}
+
 Eigen::Matrix4d transform(const std::string& source, const YamlEntry& t_bs) {
   if (t_bs.kind != YamlEntry::Kind::kMapping) {
     fail_at(source, t_bs.key, "T_BS must be a block with 'rows: 4', 'cols: 4' and 'data: [16 values]'");
@@ -280,14 +293,9 @@ Eigen::Matrix4d transform(const std::string& source, const YamlEntry& t_bs) {
   for (int k = 0; k < 16; ++k) {
     T(k / 4, k % 4) = finite_value(source, data->items[std::size_t(k)], "T_BS data[" + std::to_string(k) + "]");
   }
-  if (T.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
-    fail_at(source, data->items[12], "T_BS bottom row is not (0, 0, 0, 1); expected a rigid transform");
-  }
-  const double orthonormality = (T.topLeftCorner<3, 3>().transpose() * T.topLeftCorner<3, 3>() -
-                                 Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (!(orthonormality <= 1e-6) || !(T.topLeftCorner<3, 3>().determinant() > 0.0)) {
-    fail_at(source, data->items[0], "T_BS rotation block is not a rotation (|R^T R - I| = " +
-                                        format_double(orthonormality) + ", tolerance 1e-6, det must be +1)");
+  if (const std::string problem = rigid_transform_problem(T); !problem.empty()) {
+    // Point at the bottom row or at the rotation block.
+    fail_at(source, data->items[T.row(3) != Eigen::RowVector4d(0, 0, 0, 1) ? 12 : 0], problem);
   }
   return T;
 }
@@ -319,6 +327,40 @@ ImuNoise read_imu_noise(std::istream& in, const std::string& source) {
 ImuNoise read_imu_noise(const std::filesystem::path& path) {
   std::ifstream in = detail::open_text_file(path);
   return read_imu_noise(in, path.string());
+}
+
+void write_imu_noise(std::ostream& out, const ImuNoise& noise) {
+  const std::pair<const char*, double> values[] = {
+      {"rate_hz", noise.rate_hz},
+      {"gyroscope_noise_density", noise.gyroscope_noise_density},
+      {"gyroscope_random_walk", noise.gyroscope_random_walk},
+      {"accelerometer_noise_density", noise.accelerometer_noise_density},
+      {"accelerometer_random_walk", noise.accelerometer_random_walk},
+  };
+  for (const auto& [key, value] : values) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw InvalidArgument(std::string("IMU noise ") + key + " = " + format_double(value) +
+                            " cannot be written; it must be a finite number > 0");
+    }
+  }
+  std::string text = "%YAML:1.0\nsensor_type: imu\n";
+  if (noise.T_BS) {
+    if (!noise.T_BS->allFinite()) throw InvalidArgument("T_BS has a non-finite entry and cannot be written");
+    if (const std::string problem = rigid_transform_problem(*noise.T_BS); !problem.empty()) {
+      throw InvalidArgument(problem + "; it cannot be written");
+    }
+    text += "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
+    for (int k = 0; k < 16; ++k) {
+      text += format_double((*noise.T_BS)(k / 4, k % 4));
+      text += k == 15 ? "]\n" : k % 4 == 3 ? ",\n         " : ", ";
+    }
+  }
+  for (const auto& [key, value] : values) text += std::string(key) + ": " + format_double(value) + "\n";
+  out << text;
+}
+
+void write_imu_noise(const std::filesystem::path& path, const ImuNoise& noise) {
+  detail::write_text_file(path, [&](std::ostream& out) { write_imu_noise(out, noise); });
 }
 
 }  // namespace liespline::io

@@ -113,6 +113,8 @@ bool TextLineReader::next_line() {
   while (std::getline(in_, line_)) {
     ++line_number_;
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    // A UTF-8 byte order mark (spreadsheet exports) would otherwise glue itself to the first name.
+    if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.erase(0, 3);
     if (trimmed(line_).empty()) continue;
     split();
     return true;

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <istream>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include <Eigen/Core>
@@ -41,5 +42,11 @@ struct ImuNoise {
 /// an orthonormal rotation block (1e-6). FileError if the file cannot be read.
 ImuNoise read_imu_noise(std::istream& in, const std::string& source);
 ImuNoise read_imu_noise(const std::filesystem::path& path);
+
+/// Writes the EuRoC layout ("%YAML:1.0" first, T_BS block if present, then rate_hz and the four
+/// densities) with 17 significant digits, so read_imu_noise(write_imu_noise(n)) == n. Throws
+/// InvalidArgument for a value read_imu_noise would reject; FileError if the file cannot be written.
+void write_imu_noise(std::ostream& out, const ImuNoise& noise);
+void write_imu_noise(const std::filesystem::path& path, const ImuNoise& noise);
 
 }  // namespace liespline::io

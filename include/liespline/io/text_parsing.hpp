@@ -60,8 +60,9 @@ enum class FieldSeparator {
   kWhitespace,  ///< "a  b\tc": runs of spaces and tabs separate fields
 };
 
-/// Reads a text input line by line (LF or CRLF), splits each line into fields and reports errors
-/// at a line and column. Lines whose first non-blank character is '#' are comments.
+/// Reads a text input line by line (LF or CRLF; a UTF-8 byte order mark is dropped), splits each
+/// line into fields and reports errors at a line and column. Lines whose first non-blank
+/// character is '#' are comments.
 class TextLineReader {
  public:
   TextLineReader(std::istream& in, std::string source, FieldSeparator separator);
