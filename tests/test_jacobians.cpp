@@ -60,6 +60,13 @@ std::vector<G> random_control_points(std::mt19937& rng, std::size_t n, Spacing s
   return X;
 }
 
+/// A spline of K + extra random-walk control points with fixed seed.
+template <LieGroup G, int K>
+UniformSpline<G, K> random_spline(unsigned seed, int extra, Spacing spacing = Spacing::kModerate) {
+  std::mt19937 rng(seed);
+  return UniformSpline<G, K>(kT0, kDt, random_control_points<G>(rng, K + extra, spacing));
+}
+
 /// The quantity of derivative order N of a sample: X, ω, ω̇ or ω̈.
 template <int N, class Sample>
 auto quantity(const Sample& s) {
@@ -139,8 +146,7 @@ TYPED_TEST(SplineJacobianTest, ControlPointJacobiansMatchFiniteDifferences) {
 TYPED_TEST(SplineJacobianTest, OutsideSupportHasNoInfluence) {
   using G = typename TypeParam::G;
   constexpr int K = TypeParam::K;
-  std::mt19937 rng(77 + K);
-  const UniformSpline<G, K> spline(kT0, kDt, random_control_points<G>(rng, K + 3, Spacing::kModerate));
+  const auto spline = random_spline<G, K>(77 + K, 3);
   const TimeNs t = spline.knot_ns(1) + kDt / 3;
   const auto jac = evaluate_with_jacobians<kValueJacobian>(spline, t);
   ASSERT_EQ(jac.first_index, 1u);
@@ -198,8 +204,7 @@ TYPED_TEST(SplineJacobianTest, ControlPointJacobiansMatchJetAutodiff) {
 TYPED_TEST(SplineJacobianTest, PartialRequestsAgreeWithFullRequest) {
   using G = typename TypeParam::G;
   constexpr int K = TypeParam::K;
-  std::mt19937 rng(900 + K);
-  const UniformSpline<G, K> spline(kT0, kDt, random_control_points<G>(rng, K + 2, Spacing::kModerate));
+  const auto spline = random_spline<G, K>(900 + K, 2);
   const TimeNs t = spline.knot_ns(1) + kDt / 5;
   const auto full = evaluate_with_jacobians<kAllJacobians>(spline, t);
   const auto velocity = evaluate_with_jacobians<kVelocityJacobian>(spline, t);
@@ -241,8 +246,7 @@ TYPED_TEST(SplineJacobianTest, TimeJacobiansMatchFiniteDifferences) {
 TYPED_TEST(SplineJacobianTest, LeftPerturbationConversionMatchesFiniteDifferences) {
   using G = typename TypeParam::G;
   constexpr int K = TypeParam::K;
-  std::mt19937 rng(700 + K);
-  const UniformSpline<G, K> spline(kT0, kDt, random_control_points<G>(rng, K + 2, Spacing::kModerate));
+  const auto spline = random_spline<G, K>(700 + K, 2);
   const TimeNs t = spline.knot_ns(1) + kDt / 4;
   auto jac = evaluate_with_jacobians<kValueJacobian | kVelocityJacobian>(spline, t);
   const G* support = spline.control_points().data() + jac.first_index;
