@@ -1,0 +1,138 @@
+// Residual cost functions: analytic vs autodiff vs numeric on the manifold for the pose,
+// orientation, position (lever arm, time offset) and single-spline residuals (paper §5.1,
+// ours and the baseline), both pose models, K = 4, 5, 6. IMU residuals: test_imu_residuals.cpp.
+
+#include <ceres/manifold.h>
+#include <ceres/sphere_manifold.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "liespline/optimisation/residuals/baseline_derivatives.hpp"
+#include "liespline/optimisation/residuals/pose_residuals.hpp"
+#include "liespline/optimisation/residuals/random_walk_residual.hpp"
+#include "liespline/optimisation/residuals/spline_residuals.hpp"
+#include "test_support/residual_test_helpers.hpp"
+
+namespace liespline {
+namespace {
+
+using test::Blocks;
+using test::expect_consistent;
+using test::location;
+using test::random_blocks;
+using test::random_weight;
+using test::set_time_offset;
+
+template <class Models>
+class PoseModelResiduals : public ::testing::Test {};
+TYPED_TEST_SUITE(PoseModelResiduals, test::PoseModels);
+using test::kTimeOffset;
+
+TYPED_TEST(PoseModelResiduals, Pose) {
+  using Model = TypeParam;
+  std::mt19937 rng(10);
+  for (int trial = 0; trial < 3; ++trial) {
+    const PoseResidual<Model> plain(location(rng), test::random_se3(rng, 1.0, 1.0), random_weight<6>(rng));
+    expect_consistent(plain, random_blocks<typename decltype(plain)::Layout>(rng));
+    using Timed = PoseResidual<Model, kTimeOffset>;
+    const Timed timed(location(rng), test::random_se3(rng, 1.0, 1.0), random_weight<6>(rng));
+    Blocks blocks = random_blocks<typename Timed::Layout>(rng);
+    set_time_offset<Timed>(blocks, 0.013);
+    expect_consistent(timed, blocks);
+  }
+}
+
+TYPED_TEST(PoseModelResiduals, Orientation) {
+  using Model = TypeParam;
+  std::mt19937 rng(11);
+  using Timed = OrientationResidual<Model, kTimeOffset>;
+  // The split model's orientation reads only the rotation blocks.
+  static_assert(Timed::kTrajectoryBlocks == Model::order);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Timed timed(location(rng), test::random_rotation(rng, 1.0), random_weight<3>(rng));
+    Blocks blocks = random_blocks<typename Timed::Layout>(rng);
+    set_time_offset<Timed>(blocks, -0.021);
+    expect_consistent(timed, blocks);
+  }
+}
+
+TYPED_TEST(PoseModelResiduals, PositionWithAndWithoutLeverArm) {
+  using Model = TypeParam;
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 3; ++trial) {
+    using Plain = PositionResidual<Model>;
+    const Plain plain(location(rng), test::random_vector<Eigen::Vector3d>(rng), random_weight<3>(rng));
+    expect_consistent(plain, random_blocks<typename Plain::Layout>(rng));
+    using Lever = PositionResidual<Model, ResidualOptions{.lever_arm = true, .estimate_time_offset = true}>;
+    const Lever lever(location(rng), test::random_vector<Eigen::Vector3d>(rng), random_weight<3>(rng),
+                      test::random_vector<Eigen::Vector3d>(rng, 0.3));
+    Blocks blocks = random_blocks<typename Lever::Layout>(rng);
+    set_time_offset<Lever>(blocks, 0.017);
+    expect_consistent(lever, blocks);
+  }
+}
+
+// ----- single-spline residuals (math.md §5.1) -----
+
+template <class GK>
+class SplineResiduals : public ::testing::Test {};
+template <class G_, int K_>
+struct GroupOrder {
+  using G = G_;
+  static constexpr int K = K_;
+};
+using GroupOrders = ::testing::Types<GroupOrder<SO3d, 4>, GroupOrder<SO3d, 5>, GroupOrder<SO3d, 6>, GroupOrder<SE3d, 4>,
+                                     GroupOrder<SE3d, 5>, GroupOrder<SE3d, 6>, GroupOrder<R3d, 4>, GroupOrder<R3d, 6>>;
+TYPED_TEST_SUITE(SplineResiduals, GroupOrders);
+
+TYPED_TEST(SplineResiduals, ValueAndDerivatives) {
+  using G = typename TypeParam::G;
+  constexpr int K = TypeParam::K;
+  std::mt19937 rng(20);
+  for (int trial = 0; trial < 3; ++trial) {
+    using Value = SplineValueResidual<G, K>;
+    expect_consistent(Value(location(rng), test::random_element<G>(rng), random_weight<G::DoF>(rng)),
+                      random_blocks<typename Value::Layout>(rng));
+    const auto measured = test::random_tangent<G>(rng);
+    using Velocity = SplineDerivativeResidual<G, K, kVelocity>;
+    expect_consistent(Velocity(location(rng), measured, random_weight<G::DoF>(rng)),
+                      random_blocks<typename Velocity::Layout>(rng));
+    using Acceleration = SplineDerivativeResidual<G, K, kAcceleration>;
+    expect_consistent(Acceleration(location(rng), measured, random_weight<G::DoF>(rng)),
+                      random_blocks<typename Acceleration::Layout>(rng));
+    using Jerk = SplineDerivativeResidual<G, K, kJerk>;
+    expect_consistent(Jerk::prior(location(rng), 0.3), random_blocks<typename Jerk::Layout>(rng));
+  }
+}
+
+TYPED_TEST(SplineResiduals, BaselineAutodiffTwinMatchesAnalytic) {
+  using G = typename TypeParam::G;
+  constexpr int K = TypeParam::K;
+  if constexpr (!VectorSpaceGroup<G>) {
+    std::mt19937 rng(21);
+    using Value = SplineValueResidual<G, K, ProductRuleDerivatives>;
+    expect_consistent(Value(location(rng), test::random_element<G>(rng), random_weight<G::DoF>(rng)),
+                      random_blocks<typename Value::Layout>(rng));
+    using Velocity = SplineDerivativeResidual<G, K, kVelocity, ProductRuleDerivatives>;
+    expect_consistent(Velocity(location(rng), test::random_tangent<G>(rng), random_weight<G::DoF>(rng)),
+                      random_blocks<typename Velocity::Layout>(rng));
+    using Acceleration = SplineDerivativeResidual<G, K, kAcceleration, ProductRuleDerivatives>;
+    expect_consistent(Acceleration(location(rng), test::random_tangent<G>(rng), random_weight<G::DoF>(rng)),
+                      random_blocks<typename Acceleration::Layout>(rng));
+  }
+}
+
+TEST(RandomWalkResidual, ConsistentAndZeroForEqualBlocks) {
+  std::mt19937 rng(30);
+  const RandomWalkResidual<3> residual(sqrt_information_from_sigma<3>(random_walk_sigma(2e-4, 0.5)));
+  expect_consistent(residual, random_blocks<RandomWalkResidual<3>::Layout>(rng));
+  const double b[3] = {0.1, -0.2, 0.3};
+  const double* p[2] = {b, b};
+  double r[3];
+  ASSERT_TRUE(residual(p, r));
+  EXPECT_EQ(Eigen::Map<Eigen::Vector3d>(r).norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace liespline

@@ -1,0 +1,130 @@
+#pragma once
+// Checks of a residual definition through Ceres: its analytic and autodiff cost functions agree
+// (residual to 1e-12, Jacobians in the tangent space to ~1e-9 relative), and both agree with a
+// central difference on the manifold of every block.
+
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <ceres/manifold.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+
+#include "liespline/optimisation/lie_group_manifold.hpp"
+#include "liespline/optimisation/residuals/cost_functions.hpp"
+#include "test_support/manifold_fd.hpp"
+
+namespace liespline::test {
+
+using DynamicMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Parameter blocks and their manifolds for a residual's layout: LieGroupManifold<G> for
+/// every block unless overridden.
+struct Blocks {
+  std::vector<std::vector<double>> values;
+  std::vector<std::shared_ptr<const ceres::Manifold>> manifolds;
+
+  std::vector<const double*> pointers() const {
+    std::vector<const double*> p;
+    for (const auto& v : values) p.push_back(v.data());
+    return p;
+  }
+};
+
+/// Random blocks for a layout: group blocks as Exp of random tangents (scale 0.6), vectors
+/// uniform in [−0.5, 0.5].
+template <class Layout>
+Blocks random_blocks(std::mt19937& rng) {
+  Blocks b;
+  Layout::for_each([&]<int, class G>() {
+    const G X = random_element<G>(rng, 0.6);
+    const auto p = X.parameters();
+    b.values.emplace_back(p.data(), p.data() + p.size());
+    b.manifolds.push_back(std::make_shared<LieGroupManifold<G>>());
+  });
+  return b;
+}
+
+struct Evaluation {
+  Eigen::VectorXd residual;
+  std::vector<DynamicMatrix> tangent_jacobians;  // per block, J_ambient · PlusJacobian
+};
+
+inline Evaluation evaluate(const ceres::CostFunction& cost, const Blocks& blocks) {
+  const int n = cost.num_residuals();
+  const auto& sizes = cost.parameter_block_sizes();
+  Evaluation out;
+  out.residual.resize(n);
+  std::vector<DynamicMatrix> ambient;
+  std::vector<double*> jacobians;
+  for (int size : sizes) ambient.emplace_back(n, size);
+  for (auto& a : ambient) jacobians.push_back(a.data());
+  const auto p = blocks.pointers();
+  EXPECT_TRUE(cost.Evaluate(p.data(), out.residual.data(), jacobians.data()));
+  for (std::size_t b = 0; b < sizes.size(); ++b) {
+    const auto& manifold = *blocks.manifolds[b];
+    DynamicMatrix plus(manifold.AmbientSize(), manifold.TangentSize());
+    EXPECT_TRUE(manifold.PlusJacobian(blocks.values[b].data(), plus.data()));
+    out.tangent_jacobians.push_back(ambient[b] * plus);
+  }
+  return out;
+}
+
+/// Central difference of the residual along each tangent direction of each block.
+inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFunction& cost, const Blocks& blocks,
+                                                            double h = 1e-6) {
+  const int n = cost.num_residuals();
+  std::vector<DynamicMatrix> out;
+  for (std::size_t b = 0; b < blocks.values.size(); ++b) {
+    const auto& manifold = *blocks.manifolds[b];
+    DynamicMatrix J(n, manifold.TangentSize());
+    for (int i = 0; i < manifold.TangentSize(); ++i) {
+      Eigen::VectorXd r[2];
+      for (int side = 0; side < 2; ++side) {
+        Blocks moved = blocks;
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(manifold.TangentSize());
+        delta[i] = side == 0 ? -h : h;
+        EXPECT_TRUE(manifold.Plus(blocks.values[b].data(), delta.data(), moved.values[b].data()));
+        r[side].resize(n);
+        const auto p = moved.pointers();
+        EXPECT_TRUE(cost.Evaluate(p.data(), r[side].data(), nullptr));
+      }
+      J.col(i) = (r[1] - r[0]) / (2 * h);
+    }
+    out.push_back(J);
+  }
+  return out;
+}
+
+/// The checks of the file comment, for one residual at one set of blocks.
+template <ResidualDefinition Residual>
+void expect_consistent(const Residual& residual, const Blocks& blocks) {
+  const auto analytic = make_analytic_cost_function(residual);
+  const auto autodiff = make_autodiff_cost_function(residual);
+  ASSERT_EQ(analytic->parameter_block_sizes().size(), blocks.values.size());
+  const Evaluation a = evaluate(*analytic, blocks);
+  const Evaluation d = evaluate(*autodiff, blocks);
+  const double residual_scale = std::max(1.0, a.residual.cwiseAbs().maxCoeff());
+  EXPECT_TRUE(matrices_near(a.residual, d.residual, 0.0, 1e-12 * residual_scale)) << "residual";
+  // Without Jacobians the analytic cost function takes the templated path; it must agree too.
+  Eigen::VectorXd plain(a.residual.size());
+  const auto p = blocks.pointers();
+  ASSERT_TRUE(analytic->Evaluate(p.data(), plain.data(), nullptr));
+  EXPECT_TRUE(matrices_near(plain, a.residual, 0.0, 1e-12 * residual_scale)) << "residual without Jacobians";
+  const auto numeric = numeric_tangent_jacobians(*analytic, blocks);
+  for (std::size_t b = 0; b < blocks.values.size(); ++b) {
+    const double scale = std::max(1.0, a.tangent_jacobians[b].cwiseAbs().maxCoeff());
+    EXPECT_TRUE(matrices_near(a.tangent_jacobians[b], d.tangent_jacobians[b], 1e-9, 1e-9 * scale))
+        << "analytic vs autodiff, block " << b;
+    EXPECT_TRUE(matrices_near(a.tangent_jacobians[b], numeric[b], 1e-6, 1e-7 * scale))
+        << "analytic vs numeric, block " << b;
+    // A block whose Jacobian is zero would pass trivially; every block must matter.
+    EXPECT_GT(a.tangent_jacobians[b].cwiseAbs().maxCoeff(), 1e-8) << "block " << b << " has no effect";
+  }
+}
+
+}  // namespace liespline::test
