@@ -8,6 +8,9 @@
 #include <random>
 #include <string>
 #include <type_traits>
+#include <typeindex>
+#include <typeinfo>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -87,6 +90,11 @@ TEST(SplineIoRoundTrip, EveryLoadableTypeIsExactThroughTextAndDispatch) {
   std::mt19937 rng(20200614);
   std::uniform_int_distribution<TimeNs> t0_dist(-4'000'000'000'000'000'000, 4'000'000'000'000'000'000);
   std::uniform_int_distribution<TimeNs> dt_dist(1, 2'000'000'000);
+  // One visitor type for every iteration: a visitor per Spline would instantiate the whole
+  // dispatch once per type (quadratic compile time).
+  const auto describe_visited = [](const auto& visited) {
+    return std::pair{std::type_index(typeid(visited)), io::describe_spline(visited)};
+  };
   int types = 0;
   for_each_type(io::LoadableSplines{}, [&]<class Spline>(std::type_identity<Spline>) {
     SCOPED_TRACE(type_label<Spline>());
@@ -101,14 +109,9 @@ TEST(SplineIoRoundTrip, EveryLoadableTypeIsExactThroughTextAndDispatch) {
     const TimeNs t = original.t_min_ns() + (original.t_max_ns() - original.t_min_ns()) / 3;
     EXPECT_TRUE(jerk(original.template evaluate<kJerk>(t)) == jerk(loaded.template evaluate<kJerk>(t)));
 
-    bool visited_same_type = false;
-    io::visit_spline(io::parse_spline_description(text), [&](const auto& visited) {
-      if constexpr (std::is_same_v<std::decay_t<decltype(visited)>, Spline>) {
-        visited_same_type = true;
-        expect_identical(io::describe_spline(original), io::describe_spline(visited));
-      }
-    });
-    EXPECT_TRUE(visited_same_type);
+    const auto [visited_type, visited] = io::visit_spline(io::parse_spline_description(text), describe_visited);
+    EXPECT_EQ(visited_type, std::type_index(typeid(Spline)));
+    expect_identical(io::describe_spline(original), visited);
   });
   // 7 orders × (SO3, SE3, R3xSO3 and Rn dims 1..6).
   EXPECT_EQ(types, (io::kMaxLoadableOrder - io::kMinLoadableOrder + 1) *
