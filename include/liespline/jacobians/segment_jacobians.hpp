@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "liespline/basis/basis_coefficients.hpp"
+#include "liespline/core/inline.hpp"
 #include "liespline/groups/lie_group.hpp"
 #include "liespline/jacobians/jacobian_request.hpp"
 #include "liespline/spline/segment_evaluation.hpp"
@@ -133,7 +134,7 @@ void for_each_order(F&& f) {
 /// Jacobians of a cumulative segment from its control points X[0 … K−1], their increments
 /// d[j] = Log(X[j−1]⁻¹ X[j]) with right_inv[j] = J_r⁻¹(d[j]) (index 0 unused) and λ(u).
 template <JacobianRequest Request, int K, LieGroup G>
-SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
+LIESPLINE_FLATTEN SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
     const G* X_support, const std::array<typename G::Tangent, K>& d,
     const std::array<typename G::Jacobian, K>& right_inv,
     const BasisCoefficients<typename G::Scalar, K, Request.derivatives_needed()>& lambda) {
@@ -209,9 +210,9 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
   Tangent s = Tangent::Zero();     // s_j: body velocity of the tail A_{j+1}⋯A_{K−1}   (94)
   Tangent s_dot = Tangent::Zero(); // ṡ_j: its body acceleration
   for (int j = K - 1; j >= 1; --j) {
-    // −∂d_j/∂X_{i+j−1} = J_l⁻¹(d_j) = J_r⁻¹(d_j)·Adj_{Exp(−d_j)}, Exp(−d_j) = X_{i+j}⁻¹X_{i+j−1}:
-    // one adjoint instead of a second inverse Jacobian.
-    const Block adj_back = (X_support[j].inverse() * X_support[j - 1]).adjoint();
+    // −∂d_j/∂X_{i+j−1} = J_l⁻¹(d_j) = J_r⁻¹(d_j) − ad(d_j): the two inverse Jacobians differ only
+    // in the odd term of their Bernoulli series, so the second costs one product with ad(d_j).
+    const Block ad_d = G::ad(d[j]);
     std::array<Block, kOrders> g;                              // g[n] = ∂(order n)/∂d_j
     if constexpr (Request.value) g[0] = P * local[0][j];  // (T0)
     if constexpr (kOrders > 1) g[1] = P * local[1][j];    // (T1)
@@ -228,7 +229,7 @@ SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
         const Block from_right = g[N] * right_inv[j];  // ∂d_j/∂X_{i+j} = J_r⁻¹(d_j)   (C)
         if (j == K - 1) blocks[j] = from_right;
         else blocks[j] += from_right;
-        blocks[j - 1] = -from_right * adj_back;
+        blocks[j - 1] = g[N] * ad_d - from_right;
       }
     });
     if (j > 1 || Request.value) {  // step the tail to j − 1 (P_0 is the value's direct term)
@@ -264,7 +265,7 @@ SegmentJacobians<G, K, Request> vector_segment_jacobians(
 /// One segment from its K raw control points X[0 … K−1] at normalised time u, 1/Δt = inv_dt:
 /// the entry point for cost functions. Blocks are for X[0 … K−1]; first_index is 0.
 template <JacobianRequest Request, int K, LieGroup G>
-SegmentJacobians<G, K, Request> segment_jacobians(const G* X, const typename G::Scalar& u,
+LIESPLINE_FLATTEN SegmentJacobians<G, K, Request> segment_jacobians(const G* X, const typename G::Scalar& u,
                                                   const typename G::Scalar& inv_dt) {
   constexpr int kMaxDerivative = Request.derivatives_needed();
   if constexpr (VectorSpaceGroup<G>) {

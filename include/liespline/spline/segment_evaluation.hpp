@@ -10,6 +10,7 @@
 #include <array>
 
 #include "liespline/basis/basis_coefficients.hpp"
+#include "liespline/core/inline.hpp"
 #include "liespline/groups/lie_group.hpp"
 #include "liespline/spline/spline_sample.hpp"
 
@@ -33,7 +34,7 @@ std::array<typename G::Tangent, K> segment_increments(const G* X) {
 /// all starting from zero (eq. 76). For SO(3), Adj_{A⁻¹} = Aᵀ and [a, b] = a × b, which is
 /// exactly the specialised recurrence of eq. (77).
 template <int MaxDerivative, int K, LieGroup G>
-SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
+LIESPLINE_FLATTEN SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
     const G& X_i, const std::array<typename G::Tangent, K>& d,
     const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda) {
   using Scalar = typename G::Scalar;
@@ -88,7 +89,7 @@ SplineSample<G, MaxDerivative> evaluate_vector_segment(
 /// One segment from its K control points X[0 … K−1] at normalised time u, with 1/Δt = inv_dt.
 /// Dispatches to the ordinary B-spline on vector spaces, the cumulative recurrence otherwise.
 template <int MaxDerivative, int K, LieGroup G>
-SplineSample<G, MaxDerivative> evaluate_segment(const G* X, const typename G::Scalar& u,
+LIESPLINE_FLATTEN SplineSample<G, MaxDerivative> evaluate_segment(const G* X, const typename G::Scalar& u,
                                                 const typename G::Scalar& inv_dt) {
   if constexpr (VectorSpaceGroup<G>) {
     return evaluate_vector_segment<MaxDerivative, K>(
