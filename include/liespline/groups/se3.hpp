@@ -53,7 +53,8 @@ class SE3 {
   }
   Parameters parameters() const {
     Parameters p;
-    p << rotation_.parameters(), translation_;
+    p.template head<4>() = rotation_.parameters();
+    p.template tail<3>() = translation_;
     return p;
   }
   const Rotation& rotation() const { return rotation_; }
@@ -113,7 +114,7 @@ class SE3 {
   Jacobian adjoint() const {
     const Matrix3 R = rotation_.matrix();
     Jacobian adj;
-    adj << R, Rotation::hat(translation_) * R, Matrix3::Zero(), R;
+    adj = block_upper_triangular(R, Rotation::hat(translation_) * R, R);
     return adj;
   }
   /// Adj_{X⁻¹} (ρ, φ) = (Rᵀ(ρ − t × φ), Rᵀφ).
@@ -151,7 +152,7 @@ class SE3 {
   static Jacobian ad(const Tangent& xi) {
     const Matrix3 phi_hat = Rotation::hat(xi.template tail<3>());
     Jacobian m;
-    m << phi_hat, Rotation::hat(xi.template head<3>()), Matrix3::Zero(), phi_hat;
+    m = block_upper_triangular(phi_hat, Rotation::hat(xi.template head<3>()), phi_hat);
     return m;
   }
 
@@ -161,7 +162,7 @@ class SE3 {
     const Vector3 phi = xi.template tail<3>();
     const Matrix3 J = Rotation::left_jacobian(phi);
     Jacobian out;
-    out << J, q_block(xi.template head<3>(), phi), Matrix3::Zero(), J;
+    out = block_upper_triangular(J, q_block(xi.template head<3>(), phi), J);
     return out;
   }
   /// J_l(ξ)⁻¹ = [[J⁻¹, −J⁻¹ Q J⁻¹], [0, J⁻¹]] with J = J_l(φ).
@@ -169,7 +170,7 @@ class SE3 {
     const Vector3 phi = xi.template tail<3>();
     const Matrix3 J_inv = Rotation::left_jacobian_inverse(phi);
     Jacobian out;
-    out << J_inv, -J_inv * q_block(xi.template head<3>(), phi) * J_inv, Matrix3::Zero(), J_inv;
+    out = block_upper_triangular(J_inv, -J_inv * q_block(xi.template head<3>(), phi) * J_inv, J_inv);
     return out;
   }
   static Jacobian right_jacobian(const Tangent& xi) { return left_jacobian(-xi); }
@@ -194,6 +195,18 @@ class SE3 {
   static Jacobian right_jacobian_inverse(const Tangent& xi) { return left_jacobian_inverse(-xi); }
 
  private:
+  /// [[upper_left, upper_right], [0, lower_right]], the shape of Adj, ad and the Jacobians
+  /// (assigned block by block: a comma initializer compiles to a slow loop).
+  static Jacobian block_upper_triangular(const Matrix3& upper_left, const Matrix3& upper_right,
+                                         const Matrix3& lower_right) {
+    Jacobian m;
+    m.template topLeftCorner<3, 3>() = upper_left;
+    m.template topRightCorner<3, 3>() = upper_right;
+    m.template bottomLeftCorner<3, 3>().setZero();
+    m.template bottomRightCorner<3, 3>() = lower_right;
+    return m;
+  }
+
   struct Unchecked {};
   SE3(Unchecked, const Rotation& r, const Vector3& t) : rotation_(r), translation_(t) {}
 

@@ -116,7 +116,10 @@ class SO3 {
   // ----- algebra -----
   static Matrix hat(const Tangent& w) {
     Matrix m;
-    m << Scalar(0), -w.z(), w.y(), w.z(), Scalar(0), -w.x(), -w.y(), w.x(), Scalar(0);
+    // Element by element: the comma initializer compiles to a loop several times slower.
+    m(0, 0) = Scalar(0), m(0, 1) = -w.z(), m(0, 2) = w.y();
+    m(1, 0) = w.z(), m(1, 1) = Scalar(0), m(1, 2) = -w.x();
+    m(2, 0) = -w.y(), m(2, 1) = w.x(), m(2, 2) = Scalar(0);
     return m;
   }
   static Tangent vee(const Matrix& m) { return Tangent(m(2, 1), m(0, 2), m(1, 0)); }
