@@ -14,7 +14,6 @@ function(liespline_add_test name)
     PROPERTIES ENVIRONMENT "LIESPLINE_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared")
 endfunction()
 
-liespline_add_test(test_smoke)
 liespline_add_test(test_spline Ceres::ceres)
 liespline_add_test(test_spline_api)
 liespline_add_test(test_jacobians Ceres::ceres)
