@@ -90,8 +90,11 @@ using ImuExtraBlocks = ConcatLayouts<RepeatedBlocks<R3d, Options.bias_order>,
 
 template <class Model, class Sensor, ResidualOptions Options = ResidualOptions{}>
 class ImuResidual
-    : public detail::PoseModelResidual<Model, Sensor::needs, 3, detail::ImuExtraBlocks<Sensor, Options>, Options> {
-  using Base = detail::PoseModelResidual<Model, Sensor::needs, 3, detail::ImuExtraBlocks<Sensor, Options>, Options>;
+    : public detail::PoseModelResidual<ImuResidual<Model, Sensor, Options>, Model, Sensor::needs, 3,
+                                       detail::ImuExtraBlocks<Sensor, Options>, Options> {
+  using Base = detail::PoseModelResidual<ImuResidual, Model, Sensor::needs, 3, detail::ImuExtraBlocks<Sensor, Options>,
+                                         Options>;
+  friend Base;
   static_assert(Options.bias_order >= 0 && Options.bias_order <= kMaxOrder, "bias_order: 0, 1 or a spline order");
   static_assert(!Options.estimate_gravity || Sensor::uses_gravity, "only the accelerometer sees gravity");
   static constexpr int kBiasCoefficients = Options.bias_order > 0 ? Options.bias_order : 1;
@@ -117,21 +120,13 @@ class ImuResidual
     }
   }
 
-  template <class T>
-  bool operator()(const T* const* p, T* r) const {
-    const auto k = this->kinematics(p);
-    const Eigen::Matrix<T, 3, 1> q = Sensor::body_quantity(k, gravity<T>(p));
-    this->weigh(Eigen::Matrix<T, 3, 1>(imu_to_body<T>(p).inverse().act(q) + bias<T>(p) - measured_.template cast<T>()), r);
-    return true;
-  }
-
   bool evaluate_with_jacobians(const double* const* p, double* r, TangentJacobian<Base>& J) const {
     const auto kj = this->kinematics_with_jacobians(p);
     const auto& k = kj.kinematics;
     const Eigen::Vector3d g = gravity<double>(p);
     const Eigen::Matrix3d Rt_BI = imu_to_body<double>(p).matrix().transpose();
     const Eigen::Vector3d q_imu = Rt_BI * Sensor::body_quantity(k, g);
-    this->weigh(Eigen::Vector3d(q_imu + bias<double>(p) - measured_), r);
+    this->weigh(error(k, p), r);
     this->weigh_jacobians(Rt_BI * Sensor::body_jacobian(kj, g), Rt_BI * Sensor::body_time_derivative(k, g), J);
     const auto& W = this->W_;
     for (int s = 0; s < Options.bias_order; ++s)
@@ -147,6 +142,11 @@ class ImuResidual
   const std::array<double, kBiasCoefficients>& bias_coefficients() const { return bias_coefficients_; }
 
  private:
+  template <class T>
+  Eigen::Matrix<T, 3, 1> error(const PoseKinematics<T>& k, const T* const* p) const {
+    const Eigen::Matrix<T, 3, 1> q = Sensor::body_quantity(k, gravity<T>(p));
+    return imu_to_body<T>(p).inverse().act(q) + bias<T>(p) - measured_.template cast<T>();
+  }
   template <class T>
   Eigen::Matrix<T, 3, 1> bias(const T* const* p) const {
     Eigen::Matrix<T, 3, 1> b = Eigen::Matrix<T, 3, 1>::Zero();

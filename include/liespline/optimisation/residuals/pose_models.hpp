@@ -37,8 +37,6 @@ struct PoseNeeds {
 
   constexpr bool uses_rotation() const { return rotation || angular_velocity; }
   constexpr bool uses_position() const { return position || linear_acceleration; }
-  constexpr int rotation_derivatives() const { return (angular_velocity ? 1 : 0) + (time ? 1 : 0); }
-  constexpr int position_derivatives() const { return (linear_acceleration ? 2 : 0) + (time ? 1 : 0); }
 };
 
 /// Kinematics (with the time derivatives PoseNeeds::time asks for: ω for R, ω̇ for ω, ṗ for p,

@@ -30,8 +30,9 @@ namespace liespline {
 namespace detail {
 
 /// What every pose-model residual shares: where it is evaluated, its weight, the trajectory
-/// blocks it reads and the optional τ block after them.
-template <class Model, PoseNeeds Needs, int Residuals, class ExtraBlocks, ResidualOptions Options>
+/// blocks it reads, the optional τ block after them, and the templated residual
+/// r = W·Derived::error(kinematics, blocks).
+template <class Derived, class Model, PoseNeeds Needs, int Residuals, class ExtraBlocks, ResidualOptions Options>
 class PoseModelResidual {
  protected:
   static constexpr PoseNeeds kNeeds = PoseNeeds{Needs.rotation, Needs.angular_velocity, Needs.position,
@@ -47,6 +48,12 @@ class PoseModelResidual {
 
   const SegmentLocation& location() const { return at_; }
   const SqrtInformation<Residuals>& sqrt_information() const { return W_; }
+
+  template <class T>
+  bool operator()(const T* const* p, T* r) const {
+    weigh(static_cast<const Derived&>(*this).error(kinematics(p), p), r);
+    return true;
+  }
 
  protected:
   PoseModelResidual(const SegmentLocation& at, const SqrtInformation<Residuals>& W, const char* what)
@@ -87,18 +94,15 @@ class PoseModelResidual {
 
 template <class Model, ResidualOptions Options = ResidualOptions{}>
 class PoseResidual
-    : public detail::PoseModelResidual<Model, PoseNeeds{.rotation = true, .position = true}, 6, BlockLayout<>, Options> {
-  using Base = detail::PoseModelResidual<Model, PoseNeeds{.rotation = true, .position = true}, 6, BlockLayout<>, Options>;
+    : public detail::PoseModelResidual<PoseResidual<Model, Options>, Model, PoseNeeds{.rotation = true, .position = true},
+                                       6, BlockLayout<>, Options> {
+  using Base = detail::PoseModelResidual<PoseResidual, Model, PoseNeeds{.rotation = true, .position = true}, 6,
+                                         BlockLayout<>, Options>;
+  friend Base;
 
  public:
   PoseResidual(const SegmentLocation& at, const SE3d& measured, const SqrtInformation<6>& W)
       : Base(at, W, "pose residual"), measured_inverse_(measured.inverse()) {}
-
-  template <class T>
-  bool operator()(const T* const* p, T* r) const {
-    this->weigh(error(this->kinematics(p)), r);
-    return true;
-  }
 
   bool evaluate_with_jacobians(const double* const* p, double* r, TangentJacobian<Base>& J) const {
     const auto kj = this->kinematics_with_jacobians(p);
@@ -117,7 +121,7 @@ class PoseResidual
 
  private:
   template <class T>
-  Eigen::Matrix<T, 6, 1> error(const PoseKinematics<T>& k) const {
+  Eigen::Matrix<T, 6, 1> error(const PoseKinematics<T>& k, const T* const* = nullptr) const {
     return (measured_inverse_.template cast<T>() * SE3<T>(k.rotation, k.position)).log();
   }
   SE3d measured_inverse_;
@@ -125,18 +129,15 @@ class PoseResidual
 
 template <class Model, ResidualOptions Options = ResidualOptions{}>
 class OrientationResidual
-    : public detail::PoseModelResidual<Model, PoseNeeds{.rotation = true}, 3, BlockLayout<>, Options> {
-  using Base = detail::PoseModelResidual<Model, PoseNeeds{.rotation = true}, 3, BlockLayout<>, Options>;
+    : public detail::PoseModelResidual<OrientationResidual<Model, Options>, Model, PoseNeeds{.rotation = true}, 3,
+                                       BlockLayout<>, Options> {
+  using Base = detail::PoseModelResidual<OrientationResidual, Model, PoseNeeds{.rotation = true}, 3, BlockLayout<>,
+                                         Options>;
+  friend Base;
 
  public:
   OrientationResidual(const SegmentLocation& at, const SO3d& measured, const SqrtInformation<3>& W)
       : Base(at, W, "orientation residual"), measured_inverse_(measured.inverse()) {}
-
-  template <class T>
-  bool operator()(const T* const* p, T* r) const {
-    this->weigh(error(this->kinematics(p)), r);
-    return true;
-  }
 
   bool evaluate_with_jacobians(const double* const* p, double* r, TangentJacobian<Base>& J) const {
     const auto kj = this->kinematics_with_jacobians(p);
@@ -149,7 +150,7 @@ class OrientationResidual
 
  private:
   template <class T>
-  Eigen::Matrix<T, 3, 1> error(const PoseKinematics<T>& k) const {
+  Eigen::Matrix<T, 3, 1> error(const PoseKinematics<T>& k, const T* const* = nullptr) const {
     return (measured_inverse_.template cast<T>() * k.rotation).log();
   }
   SO3d measured_inverse_;
@@ -157,10 +158,13 @@ class OrientationResidual
 
 template <class Model, ResidualOptions Options = ResidualOptions{}>
 class PositionResidual
-    : public detail::PoseModelResidual<Model, PoseNeeds{.rotation = Options.lever_arm, .position = true}, 3,
-                                       BlockLayout<>, Options> {
-  using Base = detail::PoseModelResidual<Model, PoseNeeds{.rotation = Options.lever_arm, .position = true}, 3,
-                                         BlockLayout<>, Options>;
+    : public detail::PoseModelResidual<PositionResidual<Model, Options>, Model,
+                                       PoseNeeds{.rotation = Options.lever_arm, .position = true}, 3, BlockLayout<>,
+                                       Options> {
+  using Base = detail::PoseModelResidual<PositionResidual, Model,
+                                         PoseNeeds{.rotation = Options.lever_arm, .position = true}, 3, BlockLayout<>,
+                                         Options>;
+  friend Base;
 
  public:
   /// A lever arm ℓ ≠ 0 needs ResidualOptions::lever_arm (the rotation blocks of the split model).
@@ -172,12 +176,6 @@ class PositionResidual
     if (!Options.lever_arm && !lever_arm_.isZero(0.0)) {
       throw InvalidArgument("position residual: a non-zero lever arm needs ResidualOptions{.lever_arm = true}");
     }
-  }
-
-  template <class T>
-  bool operator()(const T* const* p, T* r) const {
-    this->weigh(error(this->kinematics(p)), r);
-    return true;
   }
 
   bool evaluate_with_jacobians(const double* const* p, double* r, TangentJacobian<Base>& J) const {
@@ -196,7 +194,7 @@ class PositionResidual
 
  private:
   template <class T>
-  Eigen::Matrix<T, 3, 1> error(const PoseKinematics<T>& k) const {
+  Eigen::Matrix<T, 3, 1> error(const PoseKinematics<T>& k, const T* const* = nullptr) const {
     Eigen::Matrix<T, 3, 1> e = k.position - measured_.template cast<T>();
     if constexpr (Options.lever_arm) e += k.rotation.act(lever_arm_.template cast<T>());
     return e;
