@@ -26,6 +26,7 @@ liespline_add_test(test_readers liespline::io)
 liespline_add_test(test_readers_data liespline::io)
 liespline_add_test(test_groups Ceres::ceres)
 liespline_add_test(test_basis)
+liespline_add_test(test_initialisation)
 
 # Ceres layer: manifolds, cost functions, trajectory estimation.
 if(TARGET liespline::ceres)

@@ -1,0 +1,104 @@
+// Knot layout and control-point initialisation for trajectory fitting.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "liespline/optimisation/initialisation.hpp"
+#include "liespline/spline/split_spline.hpp"
+#include "test_support/manifold_fd.hpp"
+
+namespace liespline {
+namespace {
+
+constexpr TimeNs kSecond = 1'000'000'000;
+
+TEST(KnotLayout, CoversTheDataWithTheFewestControlPoints) {
+  for (int order : {2, 4, 5, 6}) {
+    for (TimeNs span : {TimeNs{0}, TimeNs{1}, 10 * kSecond, 10 * kSecond + 1, 10 * kSecond - 1}) {
+      const TimeNs first = 1'700'000'000 * kSecond;
+      const KnotLayout layout = knot_layout(first, first + span, kSecond / 10, order);
+      EXPECT_EQ(layout.t0_ns, first);
+      const auto segments = static_cast<TimeNs>(layout.num_control_points) - order + 1;
+      EXPECT_GE(layout.t0_ns + segments * layout.dt_ns, first + span);          // covers the last
+      EXPECT_TRUE(segments == 1 || layout.t0_ns + (segments - 1) * layout.dt_ns < first + span);  // fewest
+    }
+  }
+}
+
+TEST(KnotLayout, RejectsBadSpacingAndReversedTimes) {
+  EXPECT_THROW(knot_layout(0, 10, 0, 4), InvalidArgument);
+  EXPECT_THROW(knot_layout(0, 10, -5, 4), InvalidArgument);
+  try {
+    knot_layout(20, 10, 1, 4);
+    FAIL() << "reversed interval accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("20"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InterpolatePose, HitsSamplesFollowsTheGeodesicAndClampsOutside) {
+  std::mt19937 rng(11);
+  std::vector<PoseSample> poses;
+  for (int n = 0; n < 5; ++n) {
+    poses.push_back({n * kSecond, test::random_rotation(rng, 1.0 + 0.4 * n),
+                     test::random_vector<Eigen::Vector3d>(rng, 2.0)});
+  }
+  for (const PoseSample& p : poses) {
+    const PoseSample q = interpolate_pose(poses, static_cast<double>(p.t_ns));
+    EXPECT_TRUE(q.rotation.matrix().isApprox(p.rotation.matrix(), 1e-14));
+    EXPECT_TRUE(q.position.isApprox(p.position, 1e-14));
+  }
+  // A quarter of the way from pose 1 to pose 2: R_1·Exp(¼·Log(R_1⁻¹R_2)), p linear.
+  const PoseSample q = interpolate_pose(poses, 1.25 * kSecond);
+  const Eigen::Vector3d delta = (poses[1].rotation.inverse() * poses[2].rotation).log();
+  EXPECT_TRUE(((poses[1].rotation.inverse() * q.rotation).log()).isApprox(0.25 * delta, 1e-12));
+  EXPECT_TRUE(q.position.isApprox(0.75 * poses[1].position + 0.25 * poses[2].position, 1e-14));
+  EXPECT_TRUE(interpolate_pose(poses, -3.0 * kSecond).position.isApprox(poses.front().position));
+  EXPECT_TRUE(interpolate_pose(poses, 9.0 * kSecond).position.isApprox(poses.back().position));
+  EXPECT_THROW(interpolate_pose({}, 0.0), InvalidArgument);
+}
+
+TEST(InitialControlPoints, ReproduceAConstantVelocityMotionThroughTheSpline) {
+  // Constant linear and angular velocity: the spline through the initial control points (taken at
+  // the centres of their basis functions) reproduces the motion in the interior exactly for the
+  // position (B-splines reproduce linear functions) and for the rotation (one-parameter subgroup).
+  const Eigen::Vector3d omega(0.3, -0.2, 0.5), velocity(1.0, 0.5, -0.25);
+  std::vector<PoseSample> poses;
+  for (int n = -10; n <= 40; ++n) {
+    const double t = 0.1 * n;
+    poses.push_back({n * kSecond / 10, SO3d::exp(t * omega), t * velocity});
+  }
+  constexpr int K = 5;
+  const KnotLayout layout = knot_layout(0, 3 * kSecond, kSecond / 5, K);
+  const auto points = initial_control_points(layout, K, poses);
+  ASSERT_EQ(points.size(), layout.num_control_points);
+  std::vector<SO3d> rotations;
+  std::vector<Eigen::Vector3d> positions;
+  for (const auto& p : points) {
+    rotations.push_back(p.rotation);
+    positions.push_back(p.position);
+  }
+  const SplitSpline<K> spline(layout.t0_ns, layout.dt_ns, rotations, positions);
+  for (TimeNs t = 0; t <= 3 * kSecond; t += kSecond / 7) {
+    const auto s = spline.evaluate<kVelocity>(t);
+    const double t_s = ns_to_seconds(t);
+    // Absolute tolerance: the expected position is 0 at t = 0, where a relative one is meaningless.
+    EXPECT_LT((s.position.value.vector() - t_s * velocity).norm(), 1e-12) << t;
+    EXPECT_TRUE(s.rotation.value.matrix().isApprox(SO3d::exp(t_s * omega).matrix(), 1e-12)) << t;
+    EXPECT_TRUE(s.rotation.body_velocity.isApprox(omega, 1e-10)) << t;
+  }
+}
+
+TEST(IntegrateGyro, ConstantRateGivesTheOneParameterSubgroup) {
+  const Eigen::Vector3d omega(0.4, 0.1, -0.7);
+  std::vector<ImuSample> imu;
+  for (int n = 0; n <= 200; ++n) imu.push_back({n * kSecond / 200, omega, Eigen::Vector3d::Zero()});
+  const SO3d start = SO3d::exp(Eigen::Vector3d(0.1, 0.2, 0.3));
+  const auto poses = integrate_gyro(imu, start);
+  ASSERT_EQ(poses.size(), imu.size());
+  EXPECT_TRUE(poses.back().rotation.matrix().isApprox((start * SO3d::exp(omega)).matrix(), 1e-12));
+}
+
+}  // namespace
+}  // namespace liespline
