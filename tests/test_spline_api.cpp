@@ -239,7 +239,8 @@ TYPED_TEST(SplineApi, SecondsOverloadsAgreeWithNanoseconds) {
 
 TEST(SplineControlPoints, NonUnitQuaternionIsRejected) {
   // Off by more than 1e-6 in norm: rejected, and the message shows the norm and the range.
-  const std::string range = "norm in [1 - " + format_like_message(SO3d::kUnitNormTolerance);
+  // The message prints the tolerance as written (1e-06), the norm with 17 digits.
+  const std::string range = "norm in [1 - 1e-06, 1 + 1e-06]";
   for (double scale : {1.0 + 2e-6, 1.0 - 2e-6, 0.5, 0.0}) {
     const Eigen::Vector4d q = scale * Eigen::Vector4d(0.5, -0.5, 0.5, 0.5);
     const std::string norm = "has norm " + format_like_message(q.norm());
