@@ -34,7 +34,7 @@ std::array<typename G::Tangent, K> segment_increments(const G* X) {
 /// all starting from zero (eq. 76). For SO(3), Adj_{A⁻¹} = Aᵀ and [a, b] = a × b, which is
 /// exactly the specialised recurrence of eq. (77).
 template <int MaxDerivative, int K, LieGroup G>
-LIESPLINE_FLATTEN SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
+SplineSample<G, MaxDerivative> cumulative_segment_recurrence(
     const G& X_i, const std::array<typename G::Tangent, K>& d,
     const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda) {
   using Scalar = typename G::Scalar;
@@ -68,6 +68,15 @@ LIESPLINE_FLATTEN SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
   return out;
 }
 
+/// The recurrence above, fully inlined for floating-point scalars (see core/inline.hpp).
+template <int MaxDerivative, int K, LieGroup G>
+SplineSample<G, MaxDerivative> evaluate_cumulative_segment(
+    const G& X_i, const std::array<typename G::Tangent, K>& d,
+    const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda) {
+  return detail::inline_for_floating_point<typename G::Scalar>(
+      [&] { return cumulative_segment_recurrence<MaxDerivative, K>(X_i, d, lambda); });
+}
+
 /// Value and derivatives of an ordinary B-spline segment on a vector space:
 /// p^(n)(u) = Σ_s b_s^(n)(u) p_{i+s} with b = M^(k) u⃗ (non-cumulative).
 template <int MaxDerivative, int K, VectorSpaceGroup G>
@@ -89,8 +98,8 @@ SplineSample<G, MaxDerivative> evaluate_vector_segment(
 /// One segment from its K control points X[0 … K−1] at normalised time u, with 1/Δt = inv_dt.
 /// Dispatches to the ordinary B-spline on vector spaces, the cumulative recurrence otherwise.
 template <int MaxDerivative, int K, LieGroup G>
-LIESPLINE_FLATTEN SplineSample<G, MaxDerivative> evaluate_segment(const G* X, const typename G::Scalar& u,
-                                                const typename G::Scalar& inv_dt) {
+SplineSample<G, MaxDerivative> evaluate_segment_from_points(const G* X, const typename G::Scalar& u,
+                                                            const typename G::Scalar& inv_dt) {
   if constexpr (VectorSpaceGroup<G>) {
     return evaluate_vector_segment<MaxDerivative, K>(
         X, uniform_coefficients<MaxDerivative, K>(u, inv_dt));
@@ -98,6 +107,15 @@ LIESPLINE_FLATTEN SplineSample<G, MaxDerivative> evaluate_segment(const G* X, co
     return evaluate_cumulative_segment<MaxDerivative, K>(
         X[0], segment_increments<K>(X), cumulative_coefficients<MaxDerivative, K>(u, inv_dt));
   }
+}
+
+/// The same, fully inlined for floating-point scalars (see core/inline.hpp).
+template <int MaxDerivative, int K, LieGroup G>
+SplineSample<G, MaxDerivative> evaluate_segment(const G* X, const typename G::Scalar& u,
+                                                const typename G::Scalar& inv_dt) {
+  return detail::inline_for_floating_point<typename G::Scalar>([&] {
+    return evaluate_segment_from_points<MaxDerivative, K>(X, u, inv_dt);
+  });
 }
 
 }  // namespace liespline
