@@ -1,0 +1,55 @@
+// The simulated trajectory-estimation experiment of bench_trajectory_estimation (math.md §5.1)
+// at reduced size: SO(3), K = 4, 20 control points, velocity measurements. The three ways of
+// differentiating (baseline autodiff, ours autodiff, ours analytic) must solve the same problem
+// to the same optimum in the same number of iterations, and recover the noise-free truth.
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "simulated_trajectory_experiment.hpp"
+
+namespace liespline::bench {
+namespace {
+
+TEST(TrajectoryEstimation, ThreeDifferentiationsReachTheSameCostAndTheTruth) {
+  constexpr int K = 4;
+  const SimulatedTrajectory<SO3d, K> sim(ExperimentLayout{.extra_control_points = 16});
+  ASSERT_EQ(sim.truth.num_control_points(), 20u);
+  ASSERT_EQ(sim.value_times.size(), 4u);         // 4, 12, 20, 28 s in [0, 34) s
+  ASSERT_EQ(sim.derivative_times.size(), 340u);  // every 0.1 s from 0.05 s
+  ASSERT_GT(max_distance(sim.start, sim.truth.control_points()), 0.1);  // the solver has work to do
+
+  std::vector<ceres::Solver::Summary> summaries;
+  double measurement_norm = 0.0;
+  for (Differentiation how : kAllDifferentiations) {
+    TrajectoryEstimation<SO3d, K, kVelocity> problem(sim, how);
+    EXPECT_EQ(problem.num_residual_blocks(), 344);
+    measurement_norm = problem.measurement_norm();
+    summaries.push_back(problem.solve(paper_solver_options()));
+    const auto& s = summaries.back();
+    ASSERT_EQ(s.termination_type, ceres::CONVERGENCE) << name_of(how) << ": " << s.BriefReport();
+    // Noise-free measurements: the truth is the minimum, reached to ~4e-12 rad here (the gradient
+    // tolerance stops the solver one quadratic step after the cost fell below 1e-13).
+    EXPECT_LT(max_distance(problem.estimate(), sim.truth.control_points()), 1e-10) << name_of(how);
+  }
+  const ceres::Solver::Summary& analytic = summaries.back();
+  EXPECT_GE(analytic.iterations.size(), 4u);  // enough iterations for the comparison to mean something
+  for (std::size_t v = 0; v + 1 < summaries.size(); ++v)
+    EXPECT_EQ(compare_solves(summaries[v], analytic, measurement_norm), "") << name_of(kAllDifferentiations[v]);
+
+  // The comparison detects what it must: one iteration less, a tenfold cost at the floor, and a
+  // relative difference of 1e-5 above it.
+  ceres::Solver::Summary truncated = analytic;
+  truncated.iterations.pop_back();
+  --truncated.num_successful_steps;
+  EXPECT_NE(compare_solves(truncated, analytic, measurement_norm), "");
+  EXPECT_FALSE(costs_agree(analytic.final_cost, 10.0 * analytic.final_cost, measurement_norm));
+  const double above_floor = analytic.iterations[analytic.iterations.size() - 2].cost;
+  ASSERT_GT(above_floor, 1e-14);
+  EXPECT_FALSE(costs_agree(above_floor, above_floor * (1.0 + 1e-5), measurement_norm));
+  EXPECT_TRUE(costs_agree(above_floor, above_floor * (1.0 + 1e-7), measurement_norm));
+}
+
+}  // namespace
+}  // namespace liespline::bench
