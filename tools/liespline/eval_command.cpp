@@ -1,17 +1,23 @@
-// `liespline eval`: value and body derivatives up to jerk of a spline file, as CSV.
+// `liespline eval`: value and derivatives up to jerk of a spline file, as CSV (the spline's own
+// derivatives, or body-frame / world-frame ones), or its poses as a TUM trajectory.
 
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "frame_columns.hpp"
+#include "liespline/io/tum.hpp"
 #include "liespline/io/visit_spline.hpp"
 #include "output_file.hpp"
 #include "sample_csv.hpp"
 #include "sample_times.hpp"
 #include "subcommands.hpp"
+#include "usage_error.hpp"
 
 namespace liespline::cli {
 namespace {
@@ -21,30 +27,87 @@ struct EvalOptions {
   std::optional<std::string> times_path;
   std::optional<double> rate_hz;
   std::optional<std::string> out_path;
+  std::string format = "csv";
+  std::optional<std::string> frame;
 };
 
+template <class Spline>
+void write_tum(const Spline& spline, const std::vector<TimeNs>& times, std::ostream& out) {
+  std::vector<PoseSample> poses;
+  poses.reserve(times.size());
+  for (const TimeNs t : times) {
+    const PoseKinematics<double> k = pose_kinematics<kValue>(spline, t);
+    poses.push_back({t, k.rotation, k.position});
+  }
+  io::write_tum_trajectory(out, poses);
+}
+
+// Throws InvalidArgument when the requested output does not exist for this spline's group.
+template <class Spline>
+void require_supported(const EvalOptions& options) {
+  const std::string group(io::group_name(io::SplineFileTraits<Spline>::group));
+  if (options.format == "tum" && !kIsPoseSpline<Spline>) {
+    throw InvalidArgument(options.spline_path + ": --format tum needs a pose spline (group SE3 or R3xSO3); this one is " +
+                          group + " (use --format csv)");
+  }
+  if (options.frame && !kIsPoseSpline<Spline> && !kIsRotationSpline<Spline>) {
+    throw InvalidArgument(options.spline_path + ": --frame applies to SO3, SE3 and R3xSO3 splines; an " + group +
+                          " spline has no frame (leave --frame out)");
+  }
+}
+
+template <class Spline>
+void write_output(const EvalOptions& options, const Spline& spline, const std::vector<TimeNs>& times,
+                  std::ostream& out) {
+  if constexpr (kIsPoseSpline<Spline>) {
+    if (options.format == "tum") return write_tum(spline, times, out);
+  }
+  if constexpr (kIsPoseSpline<Spline> || kIsRotationSpline<Spline>) {
+    if (options.frame) {
+      return write_csv(FrameColumns<Spline>{*options.frame == "body" ? Frame::kBody : Frame::kWorld}, spline, times,
+                       out);
+    }
+  }
+  write_csv(SampleColumns<Spline>{}, spline, times, out);
+}
+
 void run_eval(const EvalOptions& options) {
+  if (options.format == "tum" && options.frame) {
+    throw_usage_error("--frame selects CSV columns; it cannot be combined with --format tum (poses only)");
+  }
   const io::SplineDescription description = io::read_spline_description(options.spline_path);
   io::visit_spline(description, [&](const auto& spline) {
+    using Spline = std::decay_t<decltype(spline)>;
     // Every input check happens before the first byte is written.
+    require_supported<Spline>(options);
     const SampleTimes samples = options.times_path
                                     ? read_times_file(*options.times_path)
                                     : rate_grid(spline.t_min_ns(), spline.t_max_ns(), *options.rate_hz);
     require_inside(samples, spline.t_min_ns(), spline.t_max_ns(), options.spline_path);
     OutputFile output(options.out_path ? std::optional<std::filesystem::path>(*options.out_path) : std::nullopt);
-    write_csv(spline, samples.times, output.stream());
+    write_output(options, spline, samples.times, output.stream());
     output.commit();
   });
 }
 
 constexpr const char* kColumns =
-    "CSV columns (one header line; numbers with 17 significant digits; angular quantities in the body frame):\n"
+    "Output (--format csv): one header line, then one row per time; numbers with 17 significant digits.\n"
+    "Without --frame, the spline's own derivatives (angular quantities in the body frame):\n"
     "  SO3     t_ns,qx,qy,qz,qw,wx,wy,wz,dwx,dwy,dwz,ddwx,ddwy,ddwz\n"
     "  Rn      t_ns,p1..pn,v1..vn,a1..an,j1..jn\n"
     "  R3xSO3  t_ns,qx,qy,qz,qw,tx,ty,tz,wx,wy,wz,vx,vy,vz,dwx,dwy,dwz,ax,ay,az,ddwx,ddwy,ddwz,jx,jy,jz\n"
     "          (v, a, j: world-frame derivatives of the position)\n"
     "  SE3     t_ns,qx,qy,qz,qw,tx,ty,tz, body twist xi_vx..xi_wz (translation, rotation),\n"
     "          then its first and second time derivatives dxi_vx..dxi_wz, ddxi_vx..ddxi_wz\n"
+    "With --frame F (F = body or world; SO3, SE3, R3xSO3), the same layout for both pose models:\n"
+    "  t_ns,qx,qy,qz,qw,tx,ty,tz, F_vx,F_vy,F_vz,F_wx,F_wy,F_wz, F_dvx..F_dwz, F_ddvx..F_ddwz\n"
+    "  (SO3: no t*, F_v*, F_dv*, F_ddv* columns). v: linear velocity, w: angular velocity, d/dd: their\n"
+    "  first and second time derivatives, all in frame F:\n"
+    "  body   w = body angular velocity (gyroscope), v = R^T pdot; d/dt of these body-frame vectors\n"
+    "         (identical to the SE3 body twist and its derivatives, for either pose model)\n"
+    "  world  v = pdot, dv = pddot, ddv = pdddot; w = R w_body, dw = R dw_body, ddw = R (w x dw + ddw)_body\n"
+    "Output (--format tum, SE3 and R3xSO3): '# timestamp tx ty tz qx qy qz qw' header, then one pose\n"
+    "  per time: seconds with 9 decimals (exact), position [m], quaternion (body to world) w last.\n"
     "Loadable splines: groups SO3, SE3, R3xSO3, Rn (dim 1..6), orders 2..8.";
 
 }  // namespace
@@ -52,7 +115,7 @@ constexpr const char* kColumns =
 void add_eval_command(CLI::App& app) {
   auto options = std::make_shared<EvalOptions>();
   CLI::App* eval = app.add_subcommand(
-      "eval", "Evaluate a spline file at given times: value, body velocity, acceleration and jerk, as CSV");
+      "eval", "Evaluate a spline file at given times: value, velocity, acceleration and jerk as CSV, or poses as TUM");
   eval->add_option("SPLINE", options->spline_path, "spline file (liespline-spline/1 JSON)")->required();
   CLI::Option_group* sampling = eval->add_option_group("sampling", "where to evaluate (exactly one)");
   sampling->add_option("--times", options->times_path,
@@ -63,9 +126,19 @@ void add_eval_command(CLI::App& app) {
                        "sample at HZ from t_min: t_i = t_min + i*P with the integer period P = round(1e9/HZ) ns, "
                        "up to t_max, which is included when it lies on this grid; HZ in (0, 2e9]");
   sampling->require_option(1);
+  eval->add_option("--format", options->format,
+                   "csv: value and derivatives (columns below); tum: poses only, TUM trajectory format "
+                   "(pose splines)")
+      ->check(CLI::IsMember({"csv", "tum"}))
+      ->capture_default_str();
+  eval->add_option("--frame", options->frame,
+                   "CSV derivatives in one frame for both pose models: body (body angular velocity, body "
+                   "linear velocity R^T pdot and their time derivatives) or world (pdot, pddot, pdddot and R w "
+                   "with its time derivatives); without it, the spline's own derivatives")
+      ->check(CLI::IsMember({"body", "world"}));
   eval->add_option("--out", options->out_path,
-                   "write the CSV to FILE (replaced atomically: a failed run leaves no partial file) "
-                   "instead of standard output");
+                   "write to FILE (replaced atomically: a failed run leaves no partial file) instead of "
+                   "standard output");
   eval->footer(kColumns);
   eval->callback([options] { run_eval(*options); });
 }

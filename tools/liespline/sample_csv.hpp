@@ -131,15 +131,17 @@ inline void append_number(std::string& line, double x) {
 }
 
 /// Writes the header and one row per time; the times must lie inside the spline's interval.
-template <class Spline>
-void write_csv(const Spline& spline, const std::vector<TimeNs>& times, std::ostream& out) {
+/// `layout` supplies names() and values(spline, t, out): SampleColumns<Spline> (the spline's own
+/// derivatives) or FrameColumns<Spline> (frame_columns.hpp).
+template <class Layout, class Spline>
+void write_csv(const Layout& layout, const Spline& spline, const std::vector<TimeNs>& times, std::ostream& out) {
   std::string line;
-  for (const std::string& name : SampleColumns<Spline>::names()) line += (line.empty() ? "" : ",") + name;
+  for (const std::string& name : layout.names()) line += (line.empty() ? "" : ",") + name;
   out << line << '\n';
   std::vector<double> values;
   for (const TimeNs t : times) {
     line = std::to_string(t);
-    SampleColumns<Spline>::values(spline, t, values);
+    layout.values(spline, t, values);
     for (const double x : values) {
       line += ',';
       append_number(line, x);

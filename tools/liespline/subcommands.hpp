@@ -1,13 +1,17 @@
 #pragma once
 // Each subcommand lives in its own source file and registers itself on the app; main() only
 // calls these. A subcommand's work runs from its CLI11 callback and reports bad input by throwing
-// a liespline::Error, which main() turns into a message and exit status 1.
+// a liespline::Error, which main() turns into a message and exit status 1 (usage errors throw
+// CLI::ParseError: exit status 2).
 
 #include <CLI/CLI.hpp>
 
 namespace liespline::cli {
 
-/// `liespline eval SPLINE.json (--times FILE | --rate HZ) [--out FILE]`
+/// `liespline eval SPLINE.json (--times FILE | --rate HZ) [--format csv|tum] [--frame body|world] [--out FILE]`
 void add_eval_command(CLI::App& app);
+
+/// `liespline info SPLINE.json [--json]`
+void add_info_command(CLI::App& app);
 
 }  // namespace liespline::cli
