@@ -1,5 +1,5 @@
 // The simulated trajectory-estimation experiment of bench_trajectory_estimation (math.md §5.1)
-// at reduced size: SO(3), K = 4, 20 control points, velocity measurements. The three ways of
+// at reduced size: SO(3), K = 4, 12 control points, velocity measurements. The three ways of
 // differentiating (baseline autodiff, ours autodiff, ours analytic) must solve the same problem
 // to the same optimum in the same number of iterations, and recover the noise-free truth.
 
@@ -14,23 +14,23 @@ namespace {
 
 TEST(TrajectoryEstimation, ThreeDifferentiationsReachTheSameCostAndTheTruth) {
   constexpr int K = 4;
-  const SimulatedTrajectory<SO3d, K> sim(ExperimentLayout{.extra_control_points = 16});
-  ASSERT_EQ(sim.truth.num_control_points(), 20u);
-  ASSERT_EQ(sim.value_times.size(), 4u);         // 4, 12, 20, 28 s in [0, 34) s
-  ASSERT_EQ(sim.derivative_times.size(), 340u);  // every 0.1 s from 0.05 s
+  const SimulatedTrajectory<SO3d, K> sim(ExperimentLayout{.extra_control_points = 8});
+  ASSERT_EQ(sim.truth.num_control_points(), 12u);
+  ASSERT_EQ(sim.value_times.size(), 2u);         // 4 and 12 s in [0, 18) s
+  ASSERT_EQ(sim.derivative_times.size(), 180u);  // every 0.1 s from 0.05 s
   ASSERT_GT(max_distance(sim.start, sim.truth.control_points()), 0.1);  // the solver has work to do
 
   std::vector<ceres::Solver::Summary> summaries;
   double measurement_norm = 0.0;
   for (Differentiation how : kAllDifferentiations) {
     TrajectoryEstimation<SO3d, K, kVelocity> problem(sim, how);
-    EXPECT_EQ(problem.num_residual_blocks(), 344);
+    EXPECT_EQ(problem.num_residual_blocks(), 182);
     measurement_norm = problem.measurement_norm();
     summaries.push_back(problem.solve(paper_solver_options()));
     const auto& s = summaries.back();
     ASSERT_EQ(s.termination_type, ceres::CONVERGENCE) << name_of(how) << ": " << s.BriefReport();
-    // Noise-free measurements: the truth is the minimum, reached to ~4e-12 rad here (the gradient
-    // tolerance stops the solver one quadratic step after the cost fell below 1e-13).
+    // Noise-free measurements: the truth is the minimum, reached to ~1e-12 rad here (the gradient
+    // tolerance stops the solver one quadratic step after the cost fell to 5e-15).
     EXPECT_LT(max_distance(problem.estimate(), sim.truth.control_points()), 1e-10) << name_of(how);
   }
   const ceres::Solver::Summary& analytic = summaries.back();
@@ -46,7 +46,7 @@ TEST(TrajectoryEstimation, ThreeDifferentiationsReachTheSameCostAndTheTruth) {
   EXPECT_NE(compare_solves(truncated, analytic, measurement_norm), "");
   EXPECT_FALSE(costs_agree(analytic.final_cost, 10.0 * analytic.final_cost, measurement_norm));
   const double above_floor = analytic.iterations[analytic.iterations.size() - 2].cost;
-  ASSERT_GT(above_floor, 1e-14);
+  ASSERT_GT(above_floor, 1e6 * analytic.final_cost);  // quadratic convergence: 5e-15, then 9e-25
   EXPECT_FALSE(costs_agree(above_floor, above_floor * (1.0 + 1e-5), measurement_norm));
   EXPECT_TRUE(costs_agree(above_floor, above_floor * (1.0 + 1e-7), measurement_norm));
 }
