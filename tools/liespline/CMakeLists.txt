@@ -5,6 +5,8 @@ add_executable(liespline
   main.cpp
   eval_command.cpp
   info_command.cpp
+  simulate_command.cpp
+  simulation_scenario.cpp
   output_file.cpp
   sample_times.cpp)
 target_link_libraries(liespline PRIVATE liespline::io CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.footer("Exit status: 0 success; 1 invalid input or I/O error (message on stderr); 2 command-line usage error.");
   liespline::cli::add_eval_command(app);
   liespline::cli::add_info_command(app);
+  liespline::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

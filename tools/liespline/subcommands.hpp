@@ -14,4 +14,7 @@ void add_eval_command(CLI::App& app);
 /// `liespline info SPLINE.json [--json]`
 void add_info_command(CLI::App& app);
 
+/// `liespline simulate --out-dir DIR (--spline FILE | --trajectory handheld|drone) [...]`
+void add_simulate_command(CLI::App& app);
+
 }  // namespace liespline::cli

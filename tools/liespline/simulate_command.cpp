@@ -1,0 +1,138 @@
+// `liespline simulate`: IMU and pose measurements of a ground-truth trajectory (a spline file or a
+// built-in motion), written in dataset formats, seeded and reproducible.
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "liespline/io/text_parsing.hpp"
+#include "simulation_scenario.hpp"
+#include "subcommands.hpp"
+#include "vector_option.hpp"
+
+namespace liespline::cli {
+namespace {
+
+struct SimulateOptions {
+  std::string out_dir;
+  std::optional<std::string> spline_path;
+  std::string trajectory = "handheld";
+  double duration_s = 60.0;
+  double truth_knot_spacing_s = 0.05;
+  std::int64_t start_ns = 1'700'000'000'000'000'000;
+  std::uint64_t seed = 1;
+  std::optional<std::string> imu_noise_path;
+  std::optional<double> imu_rate_hz;
+  std::vector<double> gravity = {0.0, 0.0, -9.81};
+  std::vector<double> gyro_bias = {-0.0022, 0.0207, 0.0758};
+  std::vector<double> accel_bias = {-0.014, 0.104, 0.093};
+  double pose_rate_hz = 100.0;
+  double position_sigma_m = 1e-3;
+  double rotation_sigma_rad = 1e-3;
+  bool quiet = false;
+};
+
+void run_simulate(const SimulateOptions& options) {
+  ScenarioSettings settings;
+  settings.spline_path = options.spline_path;
+  settings.reference.motion =
+      options.trajectory == "drone" ? simulation::ReferenceMotion::kDrone : simulation::ReferenceMotion::kHandheld;
+  settings.reference.duration_s = options.duration_s;
+  settings.reference.knot_spacing_ns = seconds_option_to_ns(options.truth_knot_spacing_s, "--truth-knot-spacing");
+  settings.reference.t0_ns = options.start_ns;
+  if (options.imu_noise_path) settings.imu_noise = io::read_imu_noise(*options.imu_noise_path);
+  settings.imu_rate_hz = options.imu_rate_hz.value_or(settings.imu_noise.rate_hz);
+  settings.gravity = vector3_option(options.gravity, "--gravity");
+  settings.initial_gyroscope_bias = vector3_option(options.gyro_bias, "--gyro-bias");
+  settings.initial_accelerometer_bias = vector3_option(options.accel_bias, "--accel-bias");
+  settings.poses.rate_hz = options.pose_rate_hz;
+  settings.poses.position_sigma_m = options.position_sigma_m;
+  settings.poses.rotation_sigma_rad = options.rotation_sigma_rad;
+  settings.seed = options.seed;
+
+  const Scenario scenario = simulate_scenario(settings);
+  const ScenarioFiles files = write_scenario(scenario, options.out_dir);
+  if (options.quiet) return;
+  const auto interval = [](TimeNs a, TimeNs b) {
+    return io::format_time(a, io::TimeUnit::kSeconds) + " .. " + io::format_time(b, io::TimeUnit::kSeconds) + " s";
+  };
+  std::cout << "simulated " << (options.spline_path ? *options.spline_path : options.trajectory + " motion") << ", "
+            << interval(scenario.imu.measurements.front().t_ns, scenario.imu.measurements.back().t_ns)
+            << ", seed " << options.seed << "\n"
+            << "  " << files.imu.string() << "  " << scenario.imu.measurements.size() << " IMU samples at "
+            << settings.imu_rate_hz << " Hz (EuRoC imu0 CSV)\n"
+            << "  " << files.imu_noise.string() << "  the IMU noise model used (EuRoC sensor.yaml)\n"
+            << "  " << files.poses.string() << "  " << scenario.poses.size() << " noisy poses at "
+            << options.pose_rate_hz << " Hz (TUM)\n"
+            << "  " << files.ground_truth.string() << "  true pose, velocity and biases at the IMU times (EuRoC ground truth CSV)\n"
+            << "  " << files.spline.string() << "  the ground-truth spline\n";
+}
+
+constexpr const char* kFooter =
+    "Model (per IMU sample k, IMU frame = body frame unless sensor.yaml's T_BS rotates it):\n"
+    "  gyro_k  = w_body(t_k) + bg_k + n_g,        n_g ~ N(0, (gyroscope_noise_density * sqrt(rate))^2)\n"
+    "  accel_k = R(t_k)^T (pddot(t_k) - g) + ba_k + n_a,  n_a ~ N(0, (accelerometer_noise_density * sqrt(rate))^2)\n"
+    "  b_{k+1} = b_k + N(0, random_walk^2 * (t_{k+1} - t_k))   (gyroscope_random_walk, accelerometer_random_walk)\n"
+    "Poses at --pose-rate: R = R(t) Exp(n_R), n_R ~ N(0, rotation_sigma^2 I) (body frame); p = p(t) + N(0, position_sigma^2 I).\n"
+    "Sample times: t_k = t_min + k * round(1e9 / rate) ns up to t_max of the ground truth.\n"
+    "The same --seed gives byte-identical files; each noise source has its own random stream.\n"
+    "Default IMU: the EuRoC ADIS16448 sensor.yaml (200 Hz, gyro 1.6968e-4 rad/s/sqrt(Hz), random walk\n"
+    "1.9393e-5 rad/s^2/sqrt(Hz), accel 2.0e-3 m/s^2/sqrt(Hz), random walk 3.0e-3 m/s^3/sqrt(Hz)).\n"
+    "Output files in --out-dir (EuRoC-like layout):\n"
+    "  imu0/data.csv                         IMU measurements (EuRoC: ns, gyro [rad/s], accel [m/s^2])\n"
+    "  imu0/sensor.yaml                      the noise model used (rate_hz = the simulated rate)\n"
+    "  poses_tum.txt                         noisy poses (TUM: s, position [m], quaternion x y z w)\n"
+    "  state_groundtruth_estimate0/data.csv  ground truth at the IMU times: pose (quaternion w first),\n"
+    "                                        world velocity, gyro and accel biases (EuRoC ground truth)\n"
+    "  ground_truth.json                     the ground-truth spline (liespline-spline/1)";
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* sim = app.add_subcommand(
+      "simulate", "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion");
+  sim->add_option("--out-dir", options->out_dir, "directory to write the files to (created if needed)")->required();
+  CLI::Option* spline = sim->add_option("--spline", options->spline_path,
+                                        "ground truth from a spline file (SE3 or R3xSO3); simulates its whole interval");
+  CLI::Option* trajectory =
+      sim->add_option("--trajectory", options->trajectory,
+                      "built-in ground truth: handheld (walking a loop in a motion-capture room, ~0.75 m/s) or "
+                      "drone (figure of eight, up to ~1.3 m/s, attitude following the thrust)")
+          ->check(CLI::IsMember({"handheld", "drone"}))
+          ->capture_default_str();
+  CLI::Option* duration = sim->add_option("--duration", options->duration_s,
+                                          "built-in motion: length [s], rounded up to whole truth knot intervals")
+                              ->capture_default_str();
+  CLI::Option* knots = sim->add_option("--truth-knot-spacing", options->truth_knot_spacing_s,
+                                       "built-in motion: knot spacing of the ground-truth spline (order 4) [s]")
+                           ->capture_default_str();
+  CLI::Option* start = sim->add_option("--start-ns", options->start_ns,
+                                       "built-in motion: start time, int64 ns (default a Unix-epoch time)")
+                           ->capture_default_str();
+  for (CLI::Option* built_in : {trajectory, duration, knots, start}) spline->excludes(built_in);
+  sim->add_option("--seed", options->seed, "seed of every noise stream and of the built-in motion's phases")
+      ->capture_default_str();
+  sim->add_option("--imu-noise", options->imu_noise_path,
+                  "IMU noise model, EuRoC/Kalibr sensor.yaml (densities, random walks, rate_hz, optional T_BS); "
+                  "default: EuRoC's ADIS16448");
+  sim->add_option("--imu-rate", options->imu_rate_hz, "IMU rate [Hz] (default: rate_hz of the noise model, 200)");
+  add_vector3_option(sim, "--gravity", options->gravity, "world gravity vector [m/s^2]");
+  add_vector3_option(sim, "--gyro-bias", options->gyro_bias, "initial gyroscope bias [rad/s] (IMU frame)");
+  add_vector3_option(sim, "--accel-bias", options->accel_bias, "initial accelerometer bias [m/s^2] (IMU frame)");
+  sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")->capture_default_str();
+  sim->add_option("--position-sigma", options->position_sigma_m, "pose position noise per axis [m]")
+      ->capture_default_str();
+  sim->add_option("--rotation-sigma", options->rotation_sigma_rad,
+                  "pose rotation noise per axis, body frame [rad]")
+      ->capture_default_str();
+  sim->add_flag("--quiet", options->quiet, "print nothing on success");
+  sim->footer(kFooter);
+  sim->callback([options] { run_simulate(*options); });
+}
+
+}  // namespace liespline::cli

@@ -1,0 +1,104 @@
+#include "simulation_scenario.hpp"
+
+#include <system_error>
+#include <type_traits>
+
+#include "frame_columns.hpp"
+#include "liespline/io/euroc.hpp"
+#include "liespline/io/io_errors.hpp"
+#include "liespline/io/spline_io.hpp"
+#include "liespline/io/tum.hpp"
+#include "liespline/io/visit_spline.hpp"
+
+namespace liespline::cli {
+namespace {
+
+simulation::ImuNoiseDensities densities(const io::ImuNoise& noise) {
+  return {noise.gyroscope_noise_density, noise.gyroscope_random_walk, noise.accelerometer_noise_density,
+          noise.accelerometer_random_walk};
+}
+
+template <class PoseSpline>
+Scenario simulate_from(const PoseSpline& truth, const ScenarioSettings& settings) {
+  Scenario scenario;
+  scenario.truth = io::describe_spline(truth);
+  scenario.imu_noise = settings.imu_noise;
+  scenario.imu_noise.rate_hz = settings.imu_rate_hz;
+  scenario.gravity = settings.gravity;
+  simulation::ImuSimulationOptions imu;
+  imu.rate_hz = settings.imu_rate_hz;
+  imu.noise = densities(settings.imu_noise);
+  imu.gravity = settings.gravity;
+  imu.initial_gyroscope_bias = settings.initial_gyroscope_bias;
+  imu.initial_accelerometer_bias = settings.initial_accelerometer_bias;
+  if (settings.imu_noise.T_BS) imu.imu_to_body = SO3d::from_matrix(settings.imu_noise.T_BS->topLeftCorner<3, 3>());
+  imu.seed = settings.seed;
+  scenario.imu = simulation::simulate_imu(truth, imu);
+  simulation::PoseSimulationOptions poses = settings.poses;
+  poses.seed = settings.seed;
+  scenario.poses = simulation::simulate_poses(truth, poses);
+  scenario.true_poses.reserve(scenario.poses.size());
+  for (const PoseSample& p : scenario.poses) {
+    const PoseKinematics<double> k = pose_kinematics<kValue>(truth, p.t_ns);
+    scenario.true_poses.push_back({p.t_ns, k.rotation, k.position});
+  }
+  scenario.imu_truth.reserve(scenario.imu.biases.size());
+  for (const simulation::ImuBiasSample& b : scenario.imu.biases) {
+    const PoseKinematics<double> k = pose_kinematics<kVelocity>(truth, b.t_ns);
+    scenario.imu_truth.push_back({b.t_ns, k.rotation, k.position, k.world_linear_velocity, b.gyroscope, b.accelerometer});
+  }
+  return scenario;
+}
+
+}  // namespace
+
+io::ImuNoise default_imu_noise() {
+  io::ImuNoise noise;
+  noise.gyroscope_noise_density = simulation::kAdis16448Noise.gyroscope_noise_density;
+  noise.gyroscope_random_walk = simulation::kAdis16448Noise.gyroscope_random_walk;
+  noise.accelerometer_noise_density = simulation::kAdis16448Noise.accelerometer_noise_density;
+  noise.accelerometer_random_walk = simulation::kAdis16448Noise.accelerometer_random_walk;
+  noise.rate_hz = simulation::kAdis16448RateHz;
+  noise.T_BS = Eigen::Matrix4d::Identity();
+  return noise;
+}
+
+Scenario simulate_scenario(const ScenarioSettings& settings) {
+  if (!settings.spline_path) {
+    simulation::ReferenceTrajectoryOptions reference = settings.reference;
+    reference.seed = settings.seed;
+    return simulate_from(simulation::reference_trajectory<4>(reference), settings);
+  }
+  const io::SplineDescription description = io::read_spline_description(*settings.spline_path);
+  return io::visit_spline(description, [&](const auto& spline) -> Scenario {
+    using Spline = std::decay_t<decltype(spline)>;
+    if constexpr (kIsPoseSpline<Spline>) {
+      return simulate_from(spline, settings);
+    } else {
+      throw InvalidArgument(*settings.spline_path + ": simulating an IMU needs a pose spline (group SE3 or R3xSO3); "
+                            "this one is " + std::string(io::group_name(io::SplineFileTraits<Spline>::group)));
+    }
+  });
+}
+
+ScenarioFiles scenario_files(const std::filesystem::path& directory) {
+  return {directory / "imu0" / "data.csv", directory / "imu0" / "sensor.yaml", directory / "poses_tum.txt",
+          directory / "state_groundtruth_estimate0" / "data.csv", directory / "ground_truth.json"};
+}
+
+ScenarioFiles write_scenario(const Scenario& scenario, const std::filesystem::path& directory) {
+  const ScenarioFiles files = scenario_files(directory);
+  for (const auto& dir : {directory, files.imu.parent_path(), files.ground_truth.parent_path()}) {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw io::FileError("cannot create directory '" + dir.string() + "': " + error.message());
+  }
+  io::write_euroc_imu(files.imu, scenario.imu.measurements);
+  io::write_imu_noise(files.imu_noise, scenario.imu_noise);
+  io::write_tum_trajectory(files.poses, scenario.poses);
+  io::write_euroc_ground_truth(files.ground_truth, scenario.imu_truth);
+  io::write_spline_description(scenario.truth, files.spline);
+  return files;
+}
+
+}  // namespace liespline::cli
