@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Markdown table from the Google Benchmark JSON output of bench_trajectory_estimation.
+
+usage: trajectory_estimation_table.py RESULT.json [RESULT.json ...]
+
+Benchmark names are DIFFERENTIATION/GROUP/kK/MEASUREMENT. One row per configuration: the median
+CPU time of one solve for (a) baseline_autodiff, (b) ours_autodiff, (c) ours_analytic, their final
+costs and iteration counts, the ratios a/c and b/c (same run), and where the analytic solve's time
+goes (Ceres' Jacobian evaluation and linear solver, wall seconds of the last solve). A benchmark
+that failed its check (SkipWithError) shows its message below the table.
+"""
+import json
+import re
+import sys
+
+VARIANTS = ["baseline_autodiff", "ours_autodiff", "ours_analytic"]
+MEASUREMENTS = ["velocity", "acceleration"]
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    runs, errors = {}, {}
+    for b in data["benchmarks"]:
+        m = re.match(r"(\w+)/(\w+)/k(\d+)/(\w+)", b["run_name"])
+        if not m:
+            continue
+        variant, group, k, measurement = m.groups()
+        key = (group, int(k), measurement)
+        if b.get("error_occurred"):
+            errors[(key, variant)] = b.get("error_message", "?")
+            continue
+        if b.get("aggregate_name", "median") == "median":
+            runs[(key, variant)] = b
+    return data["context"], runs, errors
+
+
+def seconds(b):
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b.get("time_unit", "ns")]
+    return b["cpu_time"] * scale
+
+
+def table(context, runs, errors):
+    header = (["group", "k", "measurement"] + [f"time {v} [s]" for v in "abc"] +
+              [f"final cost {v}" for v in "abc"] +
+              ["iterations", "a/c", "b/c", "c: Jacobians / linear solver [s]"])
+    lines = [f"{context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, "
+             f"load average {context.get('load_avg', ['?'])[0]:.2f} at start; {context.get('date')}",
+             "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    keys = sorted({key for key, _ in list(runs) + list(errors)},
+                  key=lambda r: (r[0] != "SO3", r[1], MEASUREMENTS.index(r[2])))
+    for key in keys:
+        group, k, measurement = key
+        b = [runs.get((key, v)) for v in VARIANTS]
+        time = ["failed" if x is None else f"{seconds(x):.3f}" for x in b]
+        cost = ["–" if x is None else f"{x['final_cost']:.3e}" for x in b]
+        iterations = sorted({int(x["iterations"]) for x in b if x is not None})
+        ratio = lambda n, d: "–" if b[n] is None or b[d] is None else f"{seconds(b[n]) / seconds(b[d]):.1f}×"
+        share = "–" if b[2] is None else f"{b[2]['jacobian_s']:.3f} / {b[2]['linear_solver_s']:.3f}"
+        lines.append("| " + " | ".join([group.replace("SO3", "SO(3)").replace("SE3", "SE(3)"), str(k), measurement] +
+                                       time + cost + ["/".join(map(str, iterations)), ratio(0, 2), ratio(1, 2),
+                                                      share]) + " |")
+    for (key, variant), message in sorted(errors.items()):
+        lines.append(f"\n**{variant}/{key[0]}/k{key[1]}/{key[2]} failed:** {message}")
+    return "\n".join(lines)
+
+
+def main(paths):
+    for path in paths:
+        print(f"#### {path}\n")
+        print(table(*load(path)))
+        print()
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
