@@ -1,0 +1,253 @@
+#pragma once
+// Continuous-time trajectory fitting: a uniform B-spline (joint SE(3), split R^3 × SO(3) or SO(3)
+// alone) fitted by Ceres Levenberg–Marquardt to pose and IMU measurements, with smoothness priors,
+// IMU biases, gravity on the sphere, an IMU-to-body rotation and an IMU clock offset.
+//
+//   FitInput input{poses, imu};
+//   FitOptions options;                              // split model, K = 4, Δt = 100 ms
+//   options.imu = ImuFitOptions{.noise = io::read_imu_noise("sensor.yaml")};
+//   const FitResult fit = fit_trajectory(input, options);
+//   std::cout << format_report(fit.report);
+//
+// Conventions (those of the whole library): times int64 ns; a pose is the body frame in the world
+// frame (R body → world, p the body origin in world coordinates); quaternions x, y, z, w; angular
+// rates and rotation errors in the body frame, errors of a rotation are Log(R_meas⁻¹·R(t));
+// gravity is the world gravity vector g (e.g. (0, 0, −9.81) m/s² in a z-up world, so an IMU at
+// rest reads +9.81 upwards). The IMU residuals are those of residuals/imu_residuals.hpp:
+//   gyroscope      e = R_BIᵀ ω(t + τ) + b_g(t) − ω_meas
+//   accelerometer  e = R_BIᵀ R(t + τ)ᵀ(p̈(t + τ) − g) + b_a(t) − a_meas
+// with t the IMU time stamp and τ the IMU clock offset (imu_time_offset_s: the trajectory time of
+// an IMU sample is its stamp plus τ).
+//
+// Runtime choices (model, order, Jacobians) are dispatched to explicit instantiations in the
+// compiled library liespline::fit (src/optimisation); this header is Ceres-free (core and io
+// types only).
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "liespline/core/errors.hpp"
+#include "liespline/core/samples.hpp"
+#include "liespline/core/time.hpp"
+#include "liespline/groups/so3.hpp"
+#include "liespline/io/imu_noise.hpp"
+#include "liespline/io/read_options.hpp"
+#include "liespline/io/spline_description.hpp"
+
+namespace liespline {
+
+/// Which spline represents the trajectory.
+enum class TrajectoryModel {
+  kSplit,  ///< R^3 × SO(3): a position spline and a rotation spline on the same knots
+  kSE3,    ///< joint SE(3) cumulative spline
+  kSO3,    ///< orientation only (poses contribute their rotation, the IMU its gyroscope)
+};
+
+/// How Ceres gets the Jacobians of every residual.
+enum class JacobianMode {
+  kAnalytic,          ///< our analytic Jacobians (include/liespline/jacobians)
+  kAutodiff,          ///< ceres::Jet through our O(k) recurrences
+  kBaselineAutodiff,  ///< ceres::Jet through the prior work's product rule (math.md §4), for comparison
+};
+
+/// Robust loss on the pose and IMU residuals (never on priors), with its scale in whitened (σ) units.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+/// What to do with a measurement outside the spline's interval (FitOptions::interval_*).
+enum class OutOfRangePolicy {
+  kThrow,  ///< liespline::OutOfRange naming the list, the index, the time and the interval
+  kDrop,   ///< leave it out; FitReport::dropped_poses / dropped_imu count them
+};
+
+/// IMU bias over time.
+enum class BiasModel {
+  kConstant,          ///< one value per sensor for the whole fit
+  kRandomWalkSpline,  ///< an R^3 spline of order kBiasSplineOrder, knots every bias_knot_spacing_ns,
+                      ///< with the random-walk prior b_{m+1} − b_m ~ N(0, σ_b²·Δt_b·𝟙) between control points
+};
+
+/// Order of the bias splines of BiasModel::kRandomWalkSpline (quadratic: continuous rate of change).
+inline constexpr int kBiasSplineOrder = 3;
+
+/// Spline orders the fitter is compiled for, per Jacobian mode (an order outside gives
+/// InvalidArgument naming the range).
+inline constexpr int kMinFitOrder = 2;
+inline constexpr int kMaxFitOrder = 8;
+inline constexpr int kMinAutodiffFitOrder = 4;
+inline constexpr int kMaxAutodiffFitOrder = 6;
+
+/// Isotropic noise of a pose measurement: each residual component is error/σ.
+struct PoseNoise {
+  double position_sigma_m = 0.01;      ///< [m], per world axis of p(t) − p_meas
+  double rotation_sigma_rad = 0.01;    ///< [rad], per body axis of Log(R_meas⁻¹·R(t))
+};
+
+/// The IMU part of a fit. Without poses only the SO(3) model with the gyroscope is well posed
+/// (the gyroscope bias is then not observable and must not be estimated).
+struct ImuFitOptions {
+  /// Noise as in EuRoC/Kalibr sensor.yaml (continuous densities and random walks, rate_hz).
+  /// Per-sample σ = density·√rate_hz (sqrt_information.hpp); T_BS is ignored (see imu_to_body).
+  io::ImuNoise noise;
+  /// R_BI: rotates IMU-frame vectors into the body frame (identity: the IMU is the body frame).
+  /// The IMU sits at the body origin; a lever arm is not modelled.
+  SO3d imu_to_body;
+  bool use_gyroscope = true;
+  bool use_accelerometer = true;  ///< not with TrajectoryModel::kSO3 (it has no position)
+  bool estimate_gyroscope_bias = true;      ///< false: held at initial_gyroscope_bias
+  bool estimate_accelerometer_bias = true;  ///< false: held at initial_accelerometer_bias
+  BiasModel bias_model = BiasModel::kConstant;
+  TimeNs bias_knot_spacing_ns = 1'000'000'000;  ///< Δt_b of the bias splines [ns]
+  /// Start values [rad/s], [m/s²] in the IMU frame; std::nullopt: the gyroscope bias from the mean
+  /// of ω_meas − R_BIᵀω over the pose-initialised trajectory, the accelerometer bias zero.
+  std::optional<Eigen::Vector3d> initial_gyroscope_bias;
+  std::optional<Eigen::Vector3d> initial_accelerometer_bias;
+  /// World gravity g [m/s²]. Its magnitude stays fixed; with estimate_gravity its direction is
+  /// estimated on the 2-sphere, starting (when poses exist) from the mean of p̈ − R·R_BI·a_meas
+  /// over the first second of IMU data (scaled to |gravity|).
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};
+  bool estimate_gravity = true;
+  bool estimate_imu_rotation = false;  ///< estimate R_BI (starting from imu_to_body)
+  /// Estimate the IMU clock offset τ [s] (start initial_time_offset_s), bounded by
+  /// |τ| ≤ max_time_offset_s. IMU samples whose t + τ could leave the spline (within
+  /// max_time_offset_s of its ends) are left out and counted in FitReport::imu_outside_time_offset_margin.
+  bool estimate_time_offset = false;
+  double initial_time_offset_s = 0.0;
+  double max_time_offset_s = 0.05;
+};
+
+/// Smoothness prior: the derivative of order `derivative` (2: body angular acceleration ω̇ and
+/// world p̈; 3: jerk ω̈ and p⃛; for SE(3) the body twist's derivatives) pulled to zero at samples
+/// every 1/rate_hz seconds, as the discretised integral ∫‖x⁽ⁿ⁾‖²/q dt of a white-noise model:
+/// per-sample σ = density/√Δs (sqrt_information.hpp, random_walk_derivative_sigma). It keeps gaps
+/// in the data well posed.
+struct SmoothnessPrior {
+  int derivative = 3;              ///< 2 (acceleration) or 3 (jerk)
+  double rotation_density = 1.0;   ///< √q of the rotation part [rad/s^n·√s]
+  double position_density = 1.0;   ///< √q of the position part [m/s^n·√s] (ignored for kSO3)
+  double rate_hz = 0.0;            ///< prior samples per second; 0: four per knot interval
+};
+
+/// One solver iteration, as Ceres reports it (ceres::IterationSummary).
+struct FitProgress {
+  int iteration = 0;
+  double cost = 0.0;                ///< ½‖r‖² after the iteration
+  double cost_change = 0.0;
+  double gradient_max_norm = 0.0;
+  double elapsed_s = 0.0;           ///< since the solve started
+  bool step_accepted = false;
+};
+
+struct FitOptions {
+  TrajectoryModel model = TrajectoryModel::kSplit;
+  int order = 4;                             ///< spline order K (degree K − 1), see kMin/kMaxFitOrder
+  TimeNs knot_spacing_ns = 100'000'000;      ///< Δt [ns], > 0
+  /// The spline's interval [t_min, t_max]; each unset end defaults to the earliest / latest
+  /// measurement used. t0 = t_min and the fewest control points that reach t_max (knot_layout).
+  std::optional<TimeNs> interval_begin_ns, interval_end_ns;
+  OutOfRangePolicy out_of_range = OutOfRangePolicy::kThrow;
+  /// Equal consecutive time stamps within a list: kError throws (naming both), kKeepFirst keeps
+  /// the first and counts the others in FitReport::duplicate_poses / duplicate_imu (as the
+  /// readers' io::ReadOptions::duplicates does for files).
+  io::DuplicatePolicy duplicates = io::DuplicatePolicy::kError;
+
+  PoseNoise pose_noise;
+  bool use_pose_rotation = true;
+  bool use_pose_position = true;  ///< ignored for kSO3
+
+  std::optional<ImuFitOptions> imu;  ///< IMU residuals only when set (and FitInput::imu not empty)
+  std::optional<SmoothnessPrior> smoothness;
+
+  JacobianMode jacobians = JacobianMode::kAnalytic;
+  RobustLoss loss = RobustLoss::kNone;
+  double loss_scale = 1.0;  ///< [σ]: Huber/Cauchy scale in whitened units
+
+  int threads = 1;          ///< Ceres num_threads (≥ 1)
+  int max_iterations = 50;  ///< Levenberg–Marquardt iterations (≥ 1)
+  double function_tolerance = 1e-8;   ///< Ceres: |Δcost|/cost
+  double gradient_tolerance = 1e-10;  ///< Ceres: max-norm of the projected gradient
+  double parameter_tolerance = 1e-8;  ///< Ceres: |Δx|/(|x| + tol)
+  std::function<void(const FitProgress&)> progress;  ///< called once per solver iteration
+};
+
+/// Measurements, each list sorted by strictly increasing time. Rotations must be unit quaternions
+/// (|‖q‖ − 1| ≤ SO3d::kUnitNormTolerance), all values finite.
+struct FitInput {
+  std::vector<PoseSample> poses;
+  std::vector<ImuSample> imu;
+};
+
+/// Unweighted residual RMS of one sensor, per axis (world axes for position, body axes for
+/// rotation, IMU axes for the IMU), over the `count` measurements used.
+struct SensorResidualRms {
+  std::string sensor;  ///< "position", "rotation", "gyroscope", "accelerometer"
+  std::string unit;    ///< "m", "rad", "rad/s", "m/s^2"
+  std::size_t count = 0;
+  Eigen::Vector3d rms = Eigen::Vector3d::Zero();
+};
+
+struct FitReport {
+  int iterations = 0;            ///< LM iterations (all solves, if the time offset needed re-solves)
+  int solves = 0;                ///< Ceres solves: 1, more when τ moved measurements across knots
+  double solve_time_s = 0.0;     ///< Ceres total time (all solves) [s]
+  double initial_cost = 0.0;     ///< ½‖r‖² at the start (of the first solve)
+  double final_cost = 0.0;       ///< ½‖r‖² at the end
+  std::string termination;       ///< Ceres' termination message
+  bool converged = false;        ///< Ceres CONVERGENCE (false: iteration limit or failure)
+  std::vector<SensorResidualRms> residual_rms;  ///< one entry per sensor used
+  /// Constant bias, or the time average of the bias spline [rad/s], [m/s²] (IMU frame).
+  std::optional<Eigen::Vector3d> gyroscope_bias, accelerometer_bias;
+  std::optional<Eigen::Vector3d> gravity;      ///< world gravity g [m/s²] (accelerometer used)
+  std::optional<double> imu_time_offset_s;     ///< τ [s] (IMU used)
+  std::optional<SO3d> imu_to_body;             ///< R_BI (IMU used)
+  std::size_t dropped_poses = 0, dropped_imu = 0;  ///< outside the interval (OutOfRangePolicy::kDrop)
+  std::size_t duplicate_poses = 0, duplicate_imu = 0;  ///< skipped by io::DuplicatePolicy::kKeepFirst
+  std::size_t imu_outside_time_offset_margin = 0;  ///< see ImuFitOptions::estimate_time_offset
+  TimeNs t_min_ns = 0, t_max_ns = 0, dt_ns = 0;     ///< the spline's interval and knot spacing
+  int order = 0;
+  std::size_t num_control_points = 0;
+  std::size_t num_residual_blocks = 0;
+  std::size_t num_parameters = 0;  ///< tangent-space unknowns (estimated blocks only)
+};
+
+struct FitResult {
+  /// The trajectory: group SE3 / R3xSO3 / SO3, order, t0, Δt, control points (io::save-able).
+  io::SplineDescription spline;
+  /// Bias splines (Rn, dim 3, order kBiasSplineOrder) with BiasModel::kRandomWalkSpline.
+  std::optional<io::SplineDescription> gyroscope_bias_spline, accelerometer_bias_spline;
+  FitReport report;
+};
+
+/// A measurement outside the spline's interval (OutOfRangePolicy::kThrow): an OutOfRange whose
+/// message also names the list ("poses", "imu") and the index.
+class MeasurementOutOfRange : public OutOfRange {
+ public:
+  MeasurementOutOfRange(std::string list, std::size_t index, TimeNs t_ns, TimeNs t_min_ns, TimeNs t_max_ns)
+      : OutOfRange(t_ns, t_min_ns, t_max_ns), list_(std::move(list)), index_(index),
+        message_(list_ + "[" + std::to_string(index) + "]: " + OutOfRange::what()) {}
+  const char* what() const noexcept override { return message_.c_str(); }
+  const std::string& list() const { return list_; }
+  std::size_t index() const { return index_; }
+
+ private:
+  std::string list_;
+  std::size_t index_;
+  std::string message_;
+};
+
+/// Fits the trajectory. Throws InvalidArgument for invalid options or measurements (naming the
+/// list, index, time and the valid range or value), OutOfRange for a measurement outside the
+/// interval with OutOfRangePolicy::kThrow (MeasurementOutOfRange).
+FitResult fit_trajectory(const FitInput& input, const FitOptions& options);
+
+/// Human-readable report (the CLI's default output), one item a line.
+std::string format_report(const FitReport& report);
+/// The report as a JSON object (vectors as arrays, quaternion [qx, qy, qz, qw]).
+std::string report_to_json(const FitReport& report);
+
+}  // namespace liespline
