@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -12,42 +13,26 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "liespline/io/spline_io.hpp"
+#include "liespline/io/tum.hpp"
 #include "liespline/io/visit_spline.hpp"
 #include "liespline/spline/pose_kinematics.hpp"
+#include "test_support/cli_fixture.hpp"
 #include "test_support/manifold_fd.hpp"
 
 namespace liespline {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct ToolRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, separator)) parts.push_back(part);
-  return parts;
-}
+using test::read_text;
+using test::split;
+using test::ToolRun;
 
 // %.17g, the tool's documented number format.
 std::string g17(double x) {
@@ -56,41 +41,7 @@ std::string g17(double x) {
   return buffer;
 }
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("liespline_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  ToolRun run(const std::string& arguments) const {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string command = "'" + std::string(LIESPLINE_CLI_PATH) + "' " + arguments + " >'" + out.string() +
-                                "' 2>'" + err.string() + "'";
-    const int raw = std::system(command.c_str());
-    ToolRun result;
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;  // -1: killed by a signal (abort, sanitizer)
-    result.out = read_text(out);
-    result.err = read_text(err);
-    return result;
-  }
-
-  fs::path file(const std::string& name, const std::string& text) const {
-    write_text(dir_ / name, text);
-    return dir_ / name;
-  }
-
-  template <class Spline>
-  fs::path save(const Spline& spline, const std::string& name) const {
-    io::save_spline(spline, dir_ / name);
-    return dir_ / name;
-  }
-
-  fs::path dir_;
-};
+using Cli = test::CliTest;
 
 // A spline with a 1.25 s interval [1000, 1000 + 1.25e9] ns: order 4, 8 control points.
 constexpr TimeNs kT0 = 1000, kDt = 250'000'000;
@@ -340,6 +291,179 @@ TEST_F(Cli, UsageErrorsExitTwoAndVersionZero) {
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("strictly increasing"), std::string::npos);
   EXPECT_NE(help.out.find("round(1e9/HZ)"), std::string::npos);
+}
+
+// ---- eval --format tum ----
+
+TEST_F(Cli, TumFormatWritesTheLibrarysPosesExactly) {
+  std::mt19937 rng(10);
+  std::vector<SE3d> points;
+  for (int m = 0; m < 8; ++m) points.push_back(test::random_se3<double>(rng, 1.0));
+  const UniformSpline<SE3d, 4> se3(kT0, kDt, points);
+  const SplitSpline<5> split_spline(kT0, kDt, random_rotations(rng, 8), random_vectors<Eigen::Vector3d>(rng, 8));
+  const auto check = [&](const auto& spline, const std::string& name) {
+    SCOPED_TRACE(name);
+    const auto times = sample_times(rng, spline.t_min_ns(), spline.t_max_ns());
+    const ToolRun r = run("eval '" + save(spline, name).string() + "' --format tum --times '" +
+                          file("t.txt", times_text(times)).string() + "'");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(split(r.out, '\n').at(0), "# timestamp tx ty tz qx qy qz qw");
+    std::istringstream in(r.out);
+    const auto poses = io::read_tum_trajectory(in, "stdout").samples;  // the library's reader
+    ASSERT_EQ(poses.size(), times.size());
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const auto k = pose_kinematics<kValue>(spline, times[i]);
+      EXPECT_EQ(poses[i].t_ns, times[i]);  // seconds with 9 decimals: exact
+      EXPECT_EQ(poses[i].position, k.position);
+      EXPECT_EQ(poses[i].rotation.parameters(), k.rotation.parameters());
+    }
+  };
+  check(se3, "se3.json");
+  check(split_spline, "split.json");
+}
+
+TEST_F(Cli, FormatAndFrameErrors) {
+  std::mt19937 rng(11);
+  const fs::path so3 = save(UniformSpline<SO3d, 4>(kT0, kDt, random_rotations(rng, 8)), "so3.json");
+  const fs::path rn =
+      save(UniformSpline<Rnd<2>, 3>(kT0, kDt, std::vector<Rnd<2>>(8, Rnd<2>(Eigen::Vector2d(1, 2)))), "rn.json");
+  const ToolRun tum_so3 = run("eval '" + so3.string() + "' --rate 10 --format tum");
+  EXPECT_EQ(tum_so3.status, 1);
+  EXPECT_NE(tum_so3.err.find("--format tum needs a pose spline (group SE3 or R3xSO3); this one is SO3"),
+            std::string::npos) << tum_so3.err;
+  const ToolRun frame_rn = run("eval '" + rn.string() + "' --rate 10 --frame body");
+  EXPECT_EQ(frame_rn.status, 1);
+  EXPECT_NE(frame_rn.err.find("an Rn spline has no frame"), std::string::npos) << frame_rn.err;
+  EXPECT_EQ(frame_rn.out, "");
+  const ToolRun both = run("eval '" + so3.string() + "' --rate 10 --format tum --frame world");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("cannot be combined with --format tum"), std::string::npos) << both.err;
+  EXPECT_EQ(run("eval '" + so3.string() + "' --rate 10 --format xyz").status, 2);
+  EXPECT_EQ(run("eval '" + so3.string() + "' --rate 10 --frame sensor").status, 2);
+  // Nothing is created when the check fails.
+  EXPECT_EQ(run("eval '" + rn.string() + "' --rate 10 --format tum --out '" + (dir_ / "o.txt").string() + "'").status, 1);
+  EXPECT_FALSE(fs::exists(dir_ / "o.txt"));
+}
+
+// ---- eval --frame body|world ----
+
+// A CSV table: column name → values per row (t_ns kept exactly).
+struct Table {
+  std::vector<std::string> names;
+  std::vector<TimeNs> t;
+  std::vector<std::vector<double>> rows;
+  Eigen::Vector3d vec(std::size_t row, const std::string& prefix) const {
+    Eigen::Vector3d v;
+    for (int a = 0; a < 3; ++a) v[a] = rows[row][index(prefix + "xyz"[a])];
+    return v;
+  }
+  SO3d rotation(std::size_t row) const {
+    return SO3d::from_parameters(Eigen::Vector4d(rows[row][index("qx")], rows[row][index("qy")],
+                                                 rows[row][index("qz")], rows[row][index("qw")]));
+  }
+  std::size_t index(const std::string& name) const {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw std::runtime_error("no column " + name);
+    return static_cast<std::size_t>(it - names.begin());
+  }
+};
+
+Table parse_table(const std::string& csv) {
+  Table table;
+  const auto lines = split(csv, '\n');
+  table.names = split(lines.at(0), ',');
+  for (std::size_t r = 1; r < lines.size(); ++r) {
+    const auto fields = split(lines[r], ',');
+    table.t.push_back(std::stoll(fields.at(0)));
+    std::vector<double> row;
+    for (const auto& f : fields) row.push_back(std::strtod(f.c_str(), nullptr));
+    table.rows.push_back(row);
+  }
+  return table;
+}
+
+// Central differences of the CLI's own columns at rows 3i+1 from rows 3i and 3i+2 (t ± h) check
+// every derivative formula of --frame independently of the implementation.
+TEST_F(Cli, FrameColumnsAreTimeDerivativesInTheirFrame) {
+  std::mt19937 rng(12);
+  std::vector<SE3d> points;
+  for (int m = 0; m < 8; ++m) points.push_back(test::random_se3<double>(rng, 0.7, 1.0));
+  const UniformSpline<SE3d, 5> se3(kT0, kDt, points);
+  const SplitSpline<4> split_spline(kT0, kDt, random_rotations(rng, 8), random_vectors<Eigen::Vector3d>(rng, 8));
+  constexpr TimeNs kH = 20'000;  // 20 µs
+  const double h = ns_to_seconds(kH);
+  const auto check = [&](const auto& spline, const std::string& name) {
+    SCOPED_TRACE(name);
+    std::vector<TimeNs> times;
+    std::uniform_int_distribution<TimeNs> uniform(spline.t_min_ns() + kH, spline.t_max_ns() - kH);
+    std::vector<TimeNs> centres;
+    for (int i = 0; i < 12; ++i) centres.push_back(uniform(rng));
+    std::sort(centres.begin(), centres.end());
+    for (TimeNs c : centres) times.insert(times.end(), {c - kH, c, c + kH});
+    const fs::path path = save(spline, name), t = file("t.txt", times_text(times));
+    const ToolRun body_run = run("eval '" + path.string() + "' --frame body --times '" + t.string() + "'");
+    const ToolRun world_run = run("eval '" + path.string() + "' --frame world --times '" + t.string() + "'");
+    const ToolRun native_run = run("eval '" + path.string() + "' --times '" + t.string() + "'");
+    ASSERT_EQ(body_run.status, 0) << body_run.err;
+    ASSERT_EQ(world_run.status, 0) << world_run.err;
+    const Table body = parse_table(body_run.out), world = parse_table(world_run.out), native = parse_table(native_run.out);
+    EXPECT_EQ(split(body_run.out, '\n')[0],
+              "t_ns,qx,qy,qz,qw,tx,ty,tz,body_vx,body_vy,body_vz,body_wx,body_wy,body_wz,body_dvx,body_dvy,body_dvz,"
+              "body_dwx,body_dwy,body_dwz,body_ddvx,body_ddvy,body_ddvz,body_ddwx,body_ddwy,body_ddwz");
+    EXPECT_EQ(world.names.size(), body.names.size());
+    const auto expect_near = [](const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, const char* what) {
+      EXPECT_LT((actual - expected).norm(), 1e-6 * (1.0 + expected.norm())) << what << "\n" << actual.transpose()
+                                                                           << "\n" << expected.transpose();
+    };
+    for (std::size_t i = 0; i < centres.size(); ++i) {
+      const std::size_t a = 3 * i, c = 3 * i + 1, b = 3 * i + 2;
+      const auto fd = [&](const Table& table, const std::string& prefix) {
+        return Eigen::Vector3d((table.vec(b, prefix) - table.vec(a, prefix)) / (2.0 * h));
+      };
+      const SO3d R = world.rotation(c);
+      const Eigen::Vector3d omega = (world.rotation(a).inverse() * world.rotation(b)).log() / (2.0 * h);
+      // world: ṗ, p̈, p⃛ and Rω with its derivatives
+      expect_near(world.vec(c, "world_v"), fd(world, "t"), "world v = dp/dt");
+      expect_near(world.vec(c, "world_dv"), fd(world, "world_v"), "world dv");
+      expect_near(world.vec(c, "world_ddv"), fd(world, "world_dv"), "world ddv");
+      expect_near(world.vec(c, "world_w"), R.act(omega), "world w = R w_body");
+      expect_near(world.vec(c, "world_dw"), fd(world, "world_w"), "world dw");
+      expect_near(world.vec(c, "world_ddw"), fd(world, "world_dw"), "world ddw");
+      // body: Rᵀṗ and ω with their derivatives
+      expect_near(body.vec(c, "body_v"), R.inverse().act(world.vec(c, "world_v")), "body v = R^T pdot");
+      expect_near(body.vec(c, "body_dv"), fd(body, "body_v"), "body dv");
+      expect_near(body.vec(c, "body_ddv"), fd(body, "body_dv"), "body ddv");
+      expect_near(body.vec(c, "body_w"), omega, "body w");
+      expect_near(body.vec(c, "body_dw"), fd(body, "body_w"), "body dw");
+      expect_near(body.vec(c, "body_ddw"), fd(body, "body_dw"), "body ddw");
+      for (const std::size_t row : {a, c, b}) {
+        for (const char* prefix : {"body_", "body_d", "body_dd"}) {
+          const std::string level = std::string(prefix).substr(5);  // "", "d", "dd"
+          if (native.names.at(8) == "xi_vx") {  // SE3: body = the body twist and its derivatives
+            const std::string twist = level + "xi_";
+            for (const char* part : {"v", "w"}) {
+              const Eigen::Vector3d expected = native.vec(row, twist + part);
+              EXPECT_LT((body.vec(row, prefix + std::string(part)) - expected).norm(), 1e-12 * (1 + expected.norm()));
+            }
+          }
+        }
+        if (native.names.at(8) == "wx") {  // R3xSO3: world linear = the native columns, exactly
+          EXPECT_EQ(world.vec(row, "world_v"), native.vec(row, "v"));
+          EXPECT_EQ(world.vec(row, "world_dv"), native.vec(row, "a"));
+          EXPECT_EQ(world.vec(row, "world_ddv"), native.vec(row, "j"));
+          EXPECT_EQ(body.vec(row, "body_w"), native.vec(row, "w"));
+        }
+      }
+    }
+  };
+  check(se3, "se3.json");
+  check(split_spline, "split.json");
+  // SO3: rotation columns only.
+  const ToolRun so3 = run("eval '" + save(UniformSpline<SO3d, 4>(kT0, kDt, random_rotations(rng, 8)), "so3.json").string() +
+                          "' --rate 4 --frame world");
+  ASSERT_EQ(so3.status, 0) << so3.err;
+  EXPECT_EQ(split(so3.out, '\n')[0],
+            "t_ns,qx,qy,qz,qw,world_wx,world_wy,world_wz,world_dwx,world_dwy,world_dwz,world_ddwx,world_ddwy,world_ddwz");
 }
 
 TEST_F(Cli, ShippedExamplesAreCanonicalTenSecondSplinesThatEvaluate) {
