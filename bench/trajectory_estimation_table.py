@@ -5,9 +5,9 @@ usage: trajectory_estimation_table.py RESULT.json [RESULT.json ...]
 
 Benchmark names are DIFFERENTIATION/GROUP/kK/MEASUREMENT. One row per configuration: the median
 CPU time of one solve for (a) baseline_autodiff, (b) ours_autodiff, (c) ours_analytic, their final
-costs and iteration counts, the ratios a/c and b/c (same run), and where the analytic solve's time
-goes (Ceres' Jacobian evaluation and linear solver as shares of its total wall time, last solve). A benchmark
-that failed its check (SkipWithError) shows its message below the table.
+costs and iteration counts, and the ratios a/c and b/c (same run). A benchmark that failed its check
+(SkipWithError) shows its message below the table. (Ceres' own phase timings are in the JSON
+counters; they are wall seconds and unreliable on a loaded machine, so they are not tabulated.)
 """
 import json
 import re
@@ -43,7 +43,7 @@ def seconds(b):
 def table(context, runs, errors):
     header = (["group", "k", "measurement"] + [f"time {v} [s]" for v in "abc"] +
               [f"final cost {v}" for v in "abc"] +
-              ["iterations", "a/c", "b/c", "c: Jacobians / linear solver"])
+              ["iterations", "a/c", "b/c"])
     lines = [f"{context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, "
              f"load average {context.get('load_avg', ['?'])[0]:.2f} at start; {context.get('date')}",
              "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
@@ -56,11 +56,8 @@ def table(context, runs, errors):
         cost = ["–" if x is None else f"{x['final_cost']:.3e}" for x in b]
         iterations = sorted({int(x["iterations"]) for x in b if x is not None})
         ratio = lambda n, d: "–" if b[n] is None or b[d] is None else f"{seconds(b[n]) / seconds(b[d]):.1f}×"
-        share = "–" if b[2] is None else " / ".join(
-            f"{100 * b[2][part] / b[2]['ceres_total_s']:.0f}%" for part in ("jacobian_s", "linear_solver_s"))
         lines.append("| " + " | ".join([group.replace("SO3", "SO(3)").replace("SE3", "SE(3)"), str(k), measurement] +
-                                       time + cost + ["/".join(map(str, iterations)), ratio(0, 2), ratio(1, 2),
-                                                      share]) + " |")
+                                       time + cost + ["/".join(map(str, iterations)), ratio(0, 2), ratio(1, 2)]) + " |")
     for (key, variant), message in sorted(errors.items()):
         lines.append(f"\n**{variant}/{key[0]}/k{key[1]}/{key[2]} failed:** {message}")
     return "\n".join(lines)
