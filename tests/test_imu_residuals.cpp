@@ -75,6 +75,24 @@ TYPED_TEST(ImuResiduals, Accelerometer) {
   }
 }
 
+// The fixed-size autodiff twin (make_autodiff_cost_function) on the widest residual of each model:
+// the adapter is generic, one residual per model checks it.
+TEST(ImuResiduals, FixedSizeAutodiffTwin) {
+  using test::Autodiff;
+  std::mt19937 rng(15);
+  constexpr ResidualOptions kFull{.bias_order = 3, .estimate_gravity = true, .estimate_imu_rotation = true,
+                                  .estimate_time_offset = true};
+  const auto check = [&]<class Model>() {
+    using Full = AccelerometerResidual<Model, kFull>;
+    Blocks blocks = random_blocks<typename Full::Layout>(rng);
+    set_time_offset<Full>(blocks, 0.007);
+    expect_consistent<Autodiff::kFixedSize>(
+        Full(location(rng), 9.81 * test::random_unit_vector(rng), random_weight<3>(rng), calibration(rng)), blocks);
+  };
+  check.template operator()<SplitPoseModel<4>>();
+  check.template operator()<SE3PoseModel<4>>();
+}
+
 // An IMU at rest, level, with identity R_BI reads +|g| up and zero rate: the sign convention of g.
 TEST(ImuConvention, AtRestTheAccelerometerReadsMinusGravity) {
   constexpr int K = 4;

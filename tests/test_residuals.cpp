@@ -73,6 +73,23 @@ TYPED_TEST(PoseModelResiduals, PositionWithAndWithoutLeverArm) {
   }
 }
 
+// The fixed-size autodiff twin (make_autodiff_cost_function), once per model; the other checks
+// use the dynamic twin (see cost_function_checks.hpp).
+TEST(PoseResiduals, FixedSizeAutodiffTwin) {
+  std::mt19937 rng(16);
+  const auto check = [&]<class Model>() {
+    using Lever = PositionResidual<Model, ResidualOptions{.lever_arm = true, .estimate_time_offset = true}>;
+    Blocks blocks = random_blocks<typename Lever::Layout>(rng);
+    set_time_offset<Lever>(blocks, -0.013);
+    expect_consistent<test::Autodiff::kFixedSize>(
+        Lever(location(rng), test::random_vector<Eigen::Vector3d>(rng), random_weight<3>(rng),
+              test::random_vector<Eigen::Vector3d>(rng, 0.3)),
+        blocks);
+  };
+  check.template operator()<SplitPoseModel<5>>();
+  check.template operator()<SE3PoseModel<5>>();
+}
+
 // ----- single-spline residuals (math.md §5.1) -----
 
 template <class GK>

@@ -2,6 +2,12 @@
 // Checks of a residual definition through Ceres: its analytic and autodiff cost functions agree
 // (residual to 1e-12, Jacobians in the tangent space to ~1e-9 relative), and both agree with a
 // central difference on the manifold of every block.
+//
+// The autodiff side is the dynamic twin (one Jet size for every residual, what the fitter uses),
+// by default: the fixed-size twin instantiates a Jet as wide as each residual's parameters, which
+// doubled these tests' compile time and memory (460 s and 5.9 GB for test_imu_residuals at -O3,
+// against 222 s and 3.0 GB). expect_consistent<Autodiff::kFixedSize> checks the fixed-size twin; a few residuals
+// per file use it, since the adapter is the same for all of them.
 
 #include <algorithm>
 #include <array>
@@ -14,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include "liespline/optimisation/fitting/dynamic_autodiff.hpp"
 #include "liespline/optimisation/lie_group_manifold.hpp"
 #include "liespline/optimisation/residuals/cost_functions.hpp"
 #include "test_support/manifold_fd.hpp"
@@ -100,11 +107,17 @@ inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFun
   return out;
 }
 
+enum class Autodiff { kDynamic, kFixedSize };
+
 /// The checks of the file comment, for one residual at one set of blocks.
-template <ResidualDefinition Residual>
+/// The twin is a template argument so that only the chosen one is instantiated.
+template <Autodiff Twin = Autodiff::kDynamic, ResidualDefinition Residual>
 void expect_consistent(const Residual& residual, const Blocks& blocks) {
   const auto analytic = make_analytic_cost_function(residual);
-  const auto autodiff = make_autodiff_cost_function(residual);
+  const auto autodiff = [&] {
+    if constexpr (Twin == Autodiff::kDynamic) return make_dynamic_autodiff_cost_function(residual);
+    else return make_autodiff_cost_function(residual);
+  }();
   ASSERT_EQ(analytic->parameter_block_sizes().size(), blocks.values.size());
   const Evaluation a = evaluate(*analytic, blocks);
   const Evaluation d = evaluate(*autodiff, blocks);
