@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <string_view>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -194,6 +195,37 @@ class SE3 {
   }
   static Jacobian right_jacobian_inverse(const Tangent& xi) { return left_jacobian_inverse(-xi); }
 
+  // ----- fused pairs for the spline Jacobians (one set of transcendentals each) -----
+  /// Exp(ξ) and J_r(ξ) = [[J_r(φ), Q(−ρ, −φ)], [0, J_r(φ)]], all from the rotation's one sincos.
+  static std::pair<SE3, Jacobian> exp_and_right_jacobian(const Tangent& xi) {
+    const Vector3 rho = xi.template head<3>();
+    const Vector3 phi = xi.template tail<3>();
+    const auto e = Rotation::exp_with_jacobian(phi);  // J_l(φ) = 𝟙 + α φ∧ + β φ∧²
+    const Scalar theta_sq = phi.squaredNorm();
+    const Vector3 phi_x_rho = phi.cross(rho);
+    const SE3 X(Unchecked{}, e.rotation, rho + e.a * phi_x_rho + e.b * phi.cross(phi_x_rho));
+    const Matrix3 J = Rotation::identity_skew_outer(Scalar(1) - e.b * theta_sq, -e.a, e.b, phi);
+    Jacobian out;
+    out = block_upper_triangular(J, q_block(-rho, -phi, q_coefficients(theta_sq, e.a, e.b)), J);
+    return {X, out};
+  }
+
+  /// Log(X) and J_r⁻¹(Log X): the rotation's Log and J_r⁻¹(φ) share its atan2, and the
+  /// coefficients of Q come from the quaternion's cos(θ/2) and sin(θ/2).
+  std::pair<Tangent, Jacobian> log_and_right_jacobian_inverse() const {
+    const auto [phi, J_inv] = rotation_.log_and_right_jacobian_inverse();
+    Tangent xi;
+    xi.template head<3>() = J_inv.transpose() * translation_;  // J_l⁻¹(φ) = J_r⁻¹(φ)ᵀ
+    xi.template tail<3>() = phi;
+    return {xi, right_jacobian_inverse_from(xi, J_inv)};
+  }
+
+  /// J_r⁻¹(ξ) for ξ = Log(X) already known (a cached spline increment), without any
+  /// trigonometric call.
+  Jacobian right_jacobian_inverse_of_log(const Tangent& xi) const {
+    return right_jacobian_inverse_from(xi, rotation_.right_jacobian_inverse_of_log(xi.template tail<3>()));
+  }
+
  private:
   /// [[upper_left, upper_right], [0, lower_right]], the shape of Adj, ad and the Jacobians
   /// (assigned block by block: a comma initializer compiles to a slow loop).
@@ -221,6 +253,64 @@ class SE3 {
     return t;
   }
 
+  /// J_r⁻¹(ξ) = [[J⁻¹, −J⁻¹ Q(−ρ, −φ) J⁻¹], [0, J⁻¹]] from J⁻¹ = J_r⁻¹(φ), for ξ = Log(X) of this
+  /// element (the Q coefficients from its quaternion: cos(θ/2) = |w|, sin(θ/2) = |v|).
+  Jacobian right_jacobian_inverse_from(const Tangent& xi, const Matrix3& J_inv) const {
+    using std::sqrt;
+    const Vector3 rho = xi.template head<3>();
+    const Vector3 phi = xi.template tail<3>();
+    const Scalar theta_sq = phi.squaredNorm();
+    Scalar alpha(0), beta(0);  // J_l(φ) coefficients (1 − cos θ)/θ², (θ − sin θ)/θ³
+    if (!(theta_sq < Scalar(q_block_series_angle() * q_block_series_angle()))) {
+      const auto& q = rotation_.quaternion();
+      const Scalar cos_half = q.w() < Scalar(0) ? -q.w() : q.w();
+      const Scalar sin_half = q.vec().norm();
+      const Scalar theta = sqrt(theta_sq);
+      alpha = Scalar(2) * sin_half * sin_half / theta_sq;
+      beta = (theta - Scalar(2) * sin_half * cos_half) / (theta_sq * theta);
+    }
+    const Matrix3 Q = q_block(-rho, -phi, q_coefficients(theta_sq, alpha, beta));
+    Jacobian out;
+    out = block_upper_triangular(J_inv, -(J_inv * Q) * J_inv, J_inv);
+    return out;
+  }
+
+  /// The scalars a, b, c of Barfoot's Q(ρ, φ) (see q_block below).
+  struct QCoefficients {
+    Scalar a, b, c;
+  };
+  /// a = (θ − sin θ)/θ³ = β, b = (θ² + 2cos θ − 2)/(2θ⁴) = (1 − 2α)/(2θ²),
+  /// c = (2θ − 3 sin θ + θ cos θ)/(2θ⁵) = (3β − α)/(2θ²), from the rotation's J_l coefficients
+  /// α = (1 − cos θ)/θ² and β (sin θ = θ − βθ³, cos θ = 1 − αθ²); Taylor series below
+  /// q_block_series_angle, where α and β are not needed.
+  static QCoefficients q_coefficients(const Scalar& theta_sq, const Scalar& alpha, const Scalar& beta) {
+    if (theta_sq < Scalar(q_block_series_angle() * q_block_series_angle())) {
+      return {Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040),
+              Scalar(1) / Scalar(24) - theta_sq / Scalar(720) + theta_sq * theta_sq / Scalar(40320),
+              Scalar(1) / Scalar(120) - theta_sq / Scalar(2520) + theta_sq * theta_sq / Scalar(120960)};
+    }
+    const Scalar half_inv = Scalar(0.5) / theta_sq;
+    return {beta, (Scalar(1) - Scalar(2) * alpha) * half_inv, (Scalar(3) * beta - alpha) * half_inv};
+  }
+  /// Q(ρ, φ) in closed form: with p = φ·ρ, φ∧ρ∧ = ρφᵀ − p𝟙, φ∧ρ∧φ∧ = −pφ∧ and
+  /// u vᵀ − v uᵀ = (v × u)∧, the products of the definition collapse to
+  ///   Q = [(½ − bθ²) ρ + (2b − a) p φ]∧ + a (ρφᵀ + φρᵀ) − 2cp φφᵀ + 2p(cθ² − a) 𝟙,
+  /// element by element (no 3 × 3 products).
+  static Matrix3 q_block(const Vector3& rho, const Vector3& phi, const QCoefficients& k) {
+    const Scalar theta_sq = phi.squaredNorm();
+    const Scalar p = phi.dot(rho);
+    const Vector3 u = (Scalar(0.5) - k.b * theta_sq) * rho + ((Scalar(2) * k.b - k.a) * p) * phi;
+    const Vector3 ar = k.a * rho;
+    const Vector3 cp = (Scalar(2) * k.c * p) * phi;
+    const Scalar diagonal = Scalar(2) * p * (k.c * theta_sq - k.a);
+    const auto sym = [&](int i, int j) { return ar[i] * phi[j] + phi[i] * ar[j] - cp[i] * phi[j]; };
+    Matrix3 Q;
+    Q(0, 0) = sym(0, 0) + diagonal, Q(0, 1) = sym(0, 1) - u.z(), Q(0, 2) = sym(0, 2) + u.y();
+    Q(1, 0) = sym(1, 0) + u.z(), Q(1, 1) = sym(1, 1) + diagonal, Q(1, 2) = sym(1, 2) - u.x();
+    Q(2, 0) = sym(2, 0) - u.y(), Q(2, 1) = sym(2, 1) + u.x(), Q(2, 2) = sym(2, 2) + diagonal;
+    return Q;
+  }
+
   /// Where q_block switches to its series. The closed forms of a and c lose about eps/θ in Q
   /// (cancellation of order θ³ and θ⁵), the truncated series gain about θ⁷/9!; the switch is
   /// where the two balance, so it is larger than the SO(3) one (~1e-14 in double, ~3e-7 in float).
@@ -239,26 +329,18 @@ class SE3 {
     using std::sin;
     using std::sqrt;
     const Scalar theta_sq = phi.squaredNorm();
-    Scalar a, b, c;
     if (theta_sq < Scalar(q_block_series_angle() * q_block_series_angle())) {
-      a = Scalar(1) / Scalar(6) - theta_sq / Scalar(120) + theta_sq * theta_sq / Scalar(5040);
-      b = Scalar(1) / Scalar(24) - theta_sq / Scalar(720) + theta_sq * theta_sq / Scalar(40320);
-      c = Scalar(1) / Scalar(120) - theta_sq / Scalar(2520) + theta_sq * theta_sq / Scalar(120960);
-    } else {
-      const Scalar theta = sqrt(theta_sq);
-      const Scalar s = sin(theta), co = cos(theta);
-      const Scalar theta_4 = theta_sq * theta_sq;
-      a = (theta - s) / (theta_sq * theta);
-      const Scalar half_sin = sin(Scalar(0.5) * theta);
-      // θ² + 2cos θ − 2 = θ² − 4 sin²(θ/2): avoids the absolute rounding error of cos θ ≈ 1.
-      b = (theta_sq - Scalar(4) * half_sin * half_sin) / (Scalar(2) * theta_4);
-      c = (Scalar(2) * theta - Scalar(3) * s + theta * co) / (Scalar(2) * theta_4 * theta);
+      return q_block(rho, phi, q_coefficients(theta_sq, Scalar(0), Scalar(0)));  // the series
     }
-    const Matrix3 P = Rotation::hat(phi);
-    const Matrix3 Rh = Rotation::hat(rho);
-    const Matrix3 PR = P * Rh, RP = Rh * P, PRP = PR * P;
-    return Scalar(0.5) * Rh + a * (PR + RP + PRP) + b * (P * PR + RP * P - Scalar(3) * PRP) +
-           c * (PRP * P + P * PRP);
+    const Scalar theta = sqrt(theta_sq);
+    const Scalar s = sin(theta), co = cos(theta);
+    const Scalar theta_4 = theta_sq * theta_sq;
+    const Scalar half_sin = sin(Scalar(0.5) * theta);
+    // θ² + 2cos θ − 2 = θ² − 4 sin²(θ/2): avoids the absolute rounding error of cos θ ≈ 1.
+    return q_block(rho, phi,
+                   QCoefficients{(theta - s) / (theta_sq * theta),
+                                 (theta_sq - Scalar(4) * half_sin * half_sin) / (Scalar(2) * theta_4),
+                                 (Scalar(2) * theta - Scalar(3) * s + theta * co) / (Scalar(2) * theta_4 * theta)});
   }
 
   Rotation rotation_;

@@ -191,9 +191,7 @@ class SO3 {
   /// Exp(x) and J_r(x) = 𝟙 − a x∧ + b x∧² from one sincos, with x∧² = x xᵀ − θ² 𝟙.
   static std::pair<SO3, Jacobian> exp_and_right_jacobian(const Tangent& x) {
     const ExpWithJacobian e = exp_with_jacobian(x);
-    Jacobian J = e.b * x * x.transpose() - e.a * hat(x);
-    J.diagonal().array() += Scalar(1) - e.b * x.squaredNorm();
-    return {e.rotation, J};
+    return {e.rotation, identity_skew_outer(Scalar(1) - e.b * x.squaredNorm(), -e.a, e.b, x)};
   }
 
   /// Log(R) and J_r⁻¹(Log R): with q = ±(cos θ/2, sin(θ/2)·axis) the coefficient of (73) is
@@ -225,6 +223,21 @@ class SO3 {
     return right_jacobian_inverse_from_half_angle(d, sqrt(theta_sq), w, q_.vec().norm());
   }
 
+  /// α𝟙 + β x∧ + γ x xᵀ, the form of every function of x∧ (x∧² = x xᵀ − θ²𝟙), element by
+  /// element: as an Eigen expression (outer product plus hat) it compiles to a loop through
+  /// memory, several times slower in the spline Jacobians' hot path.
+  static Matrix identity_skew_outer(const Scalar& alpha, const Scalar& beta, const Scalar& gamma,
+                                    const Tangent& x) {
+    const Scalar gx = gamma * x.x(), gy = gamma * x.y(), gz = gamma * x.z();
+    const Scalar bx = beta * x.x(), by = beta * x.y(), bz = beta * x.z();
+    const Scalar gxy = gx * x.y(), gxz = gx * x.z(), gyz = gy * x.z();
+    Matrix m;
+    m(0, 0) = alpha + gx * x.x(), m(0, 1) = gxy - bz, m(0, 2) = gxz + by;
+    m(1, 0) = gxy + bz, m(1, 1) = alpha + gy * x.y(), m(1, 2) = gyz - bx;
+    m(2, 0) = gxz - by, m(2, 1) = gyz + bx, m(2, 2) = alpha + gz * x.z();
+    return m;
+  }
+
   static Jacobian left_jacobian(const Tangent& x) { return right_jacobian(-x); }
   static Jacobian left_jacobian_inverse(const Tangent& x) { return right_jacobian_inverse(-x); }
 
@@ -234,9 +247,7 @@ class SO3 {
                                                          const Scalar& cos_half, const Scalar& sin_half) {
     const Scalar theta_sq = theta * theta;
     const Scalar c = Scalar(1) / theta_sq - cos_half / (Scalar(2) * theta * sin_half);
-    Jacobian J = c * d * d.transpose() + Scalar(0.5) * hat(d);
-    J.diagonal().array() += Scalar(1) - c * theta_sq;
-    return J;
+    return identity_skew_outer(Scalar(1) - c * theta_sq, Scalar(0.5), c, d);
   }
 
   /// cos(θ/2) and sin(θ/2)/θ, with Taylor series near θ = 0 (no sqrt there, so Jets stay finite).
