@@ -8,6 +8,9 @@
 //   jet_ours        : Jet<K·DoF> through our evaluate_segment, control points X_m·Exp(δ_m),
 //                     the value through Log(X(t)) (a residual with identity measurement)
 //   jet_baseline    : the same Jets through the product-rule baseline (SO(3), SE(3))
+//   evaluation_raw  : evaluate_segment<N, K> from the raw control points, no Jacobians: the part
+//                     of analytic_raw that any method pays (K − 1 Logs and Exps), so that
+//                     jet_ours / evaluation_raw bounds the ratio any analytic Jacobian can reach
 //
 // The Jets differentiate the DoF tangent directly (K·DoF derivatives), which is cheaper than
 // Ceres' usual ambient-parameter autodiff (K·num_parameters) followed by the manifold Jacobian:
@@ -99,6 +102,13 @@ void register_group(const std::string& group) {
       return evaluate_with_jacobians_at<kRequestOfOrder<N>>(spline, s.index, s.u);
     });
   });
+  benchmark::RegisterBenchmark(("evaluation_raw" + suffix).c_str(), [](benchmark::State& state) {
+    const auto spline = random_spline<G, K>();
+    const double inv_dt = spline.inverse_dt_seconds();
+    measure(state, spline, [&](const SegmentTime& s) {
+      return evaluate_segment<N, K>(spline.control_points().data() + s.index, s.u, inv_dt);
+    });
+  });
   benchmark::RegisterBenchmark(("jet_ours" + suffix).c_str(), [](benchmark::State& state) {
     const auto spline = random_spline<G, K>();
     const Jet inv_dt(spline.inverse_dt_seconds());
@@ -138,6 +148,15 @@ void register_split() {
     measure(state, spline, [&](const SegmentTime& s) {
       return std::make_pair(evaluate_with_jacobians_at<kRequestOfOrder<N>>(spline.rotation_spline(), s.index, s.u),
                             evaluate_with_jacobians_at<kRequestOfOrder<N>>(spline.position_spline(), s.index, s.u));
+    });
+  });
+  benchmark::RegisterBenchmark(("evaluation_raw" + suffix).c_str(), [](benchmark::State& state) {
+    const auto spline = random_split_spline<K>();
+    const double inv_dt = spline.rotation_spline().inverse_dt_seconds();
+    measure(state, spline, [&](const SegmentTime& s) {
+      return std::make_pair(
+          evaluate_segment<N, K>(spline.rotation_spline().control_points().data() + s.index, s.u, inv_dt),
+          evaluate_segment<N, K>(spline.position_spline().control_points().data() + s.index, s.u, inv_dt));
     });
   });
   benchmark::RegisterBenchmark(("jet_ours" + suffix).c_str(), [](benchmark::State& state) {

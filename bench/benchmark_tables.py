@@ -21,8 +21,9 @@ PROGRAMS = {
         "authors": {4: [371, 363, 452, 490], 6: [600, 616, 725, 801]},
     },
     "jacobians": {
-        "variants": ["analytic_raw", "analytic_cached", "jet_ours", "jet_baseline"],
-        "ratios": [("jet_ours", "analytic_raw"), ("jet_baseline", "analytic_raw")],
+        "variants": ["analytic_raw", "analytic_cached", "jet_ours", "jet_baseline", "evaluation_raw"],
+        "ratios": [("jet_ours", "analytic_raw"), ("jet_baseline", "analytic_raw"),
+                   ("jet_ours", "evaluation_raw")],
         "authors": {4: [713, 786, 986], 6: [1162, 1305, 1666]},
     },
 }

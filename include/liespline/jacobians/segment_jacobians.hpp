@@ -7,11 +7,13 @@
 // vector outputs (ω, ω̇, ω̈) plainly. Block m of a quantity is ∂quantity/∂δ_m, DoF × DoF, for
 // control point first_index + m. See left_perturbation.hpp for the convention of basalt.
 //
-// Scheme, for any Lie group (SO(3) falls out with Adj = R and [a, b] = a × b):
-//  forward  j = 1 … K−1: the recurrences (75) for ω^(j+1), ω̇^(j+1), ω̈^(j+1), and their local
-//           Jacobians with respect to d_j, eqs. (J0)–(J3) of docs/jacobians.md;
-//  backward j = K−1 … 1: carry P_j = Adj_{(A_{j+1}⋯A_{K−1})⁻¹} and the tail's body velocity s_j
-//           and acceleration ṡ_j, which move a local Jacobian to the output, eqs. (T1)–(T3);
+// Scheme, for any Lie group (SO(3) falls out with Adj = R and [a, b] = a × b), docs/jacobians.md:
+//  forward  the evaluation's own recurrence (cumulative_product), keeping A_j = Exp(λ_j d_j) and
+//           J_j = λ_j J_r(λ_j d_j);
+//  backward j = K−1 … 1: carry the tail Q_j = A_{j+1}⋯A_{K−1} as P_j = Adj_{Q_j⁻¹} and its body
+//           velocity s_j (and ṡ_j, s̈_j). All Jacobians with respect to d_j are formed directly in
+//           the output frame from Ĝ_j = P_j J_j, P_{j−1} and brackets with ω − s_j, (O0)–(O3):
+//           one DoF × DoF product per increment, however many orders are requested;
 //  chain    ∂d_j/∂X_{i+j} = J_r⁻¹(d_j), ∂d_j/∂X_{i+j−1} = −J_l⁻¹(d_j), plus ∂X/∂X_i = P_0 (C).
 
 #include <array>
@@ -113,6 +115,24 @@ typename G::Jacobian increment_right_jacobian_inverse(const G& X_prev, const G& 
   }
 }
 
+/// A·B for fixed-size matrices as combinations of A's columns, in straight-line code (Eigen
+/// keeps a 3 × 3 product as a loop at -O2, which blocks keeping the blocks in registers).
+template <int C, class Out, class MA, class MB, int... I>
+void product_column(Out& out, const MA& A, const MB& B, std::integer_sequence<int, I...>) {
+  out.col(C) = ((A.col(I) * B(I, C)) + ...);
+}
+template <class Out, class MA, class MB, int... C>
+void product_columns(Out& out, const MA& A, const MB& B, std::integer_sequence<int, C...>) {
+  (product_column<C>(out, A, B, std::make_integer_sequence<int, MA::ColsAtCompileTime>{}), ...);
+}
+template <class MA, class MB>
+Eigen::Matrix<typename MA::Scalar, MA::RowsAtCompileTime, MB::ColsAtCompileTime> product(const MA& A, const MB& B) {
+  Eigen::Matrix<typename MA::Scalar, MA::RowsAtCompileTime, MB::ColsAtCompileTime> out;
+  if constexpr (MA::RowsAtCompileTime % 2 == 0) out.noalias() = A.lazyProduct(B);
+  else product_columns(out, A, B, std::make_integer_sequence<int, MB::ColsAtCompileTime>{});
+  return out;
+}
+
 /// ad(a)·M column by column through the bracket, cheaper than forming ad(a) (SO(3): 3 crosses).
 template <LieGroup G, class Matrix>
 typename G::Jacobian ad_times(const typename G::Tangent& a, const Matrix& M) {
@@ -126,6 +146,15 @@ template <int Count, class F>
 void for_each_order(F&& f) {
   [&]<int... N>(std::integer_sequence<int, N...>) {
     (f.template operator()<N>(), ...);
+  }(std::make_integer_sequence<int, Count>{});
+}
+
+/// Calls f.template operator()<J>() for J = Count, Count − 1, … 1: a loop whose index is a
+/// compile-time constant, so that the first step's identities (P = 𝟙, s = 0) cost nothing.
+template <int Count, class F>
+void for_each_index_descending(F&& f) {
+  [&]<int... N>(std::integer_sequence<int, N...>) {
+    (f.template operator()<Count - N>(), ...);
   }(std::make_integer_sequence<int, Count>{});
 }
 
@@ -143,106 +172,113 @@ LIESPLINE_FLATTEN SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
   using Tangent = typename G::Tangent;
   using Block = typename G::Jacobian;
   constexpr int kMaxDerivative = Result::max_derivative;
-  constexpr int kOrders = Request.highest_quantity() + 1;  // local Jacobians of orders 0 … highest
-
+  constexpr int kOrders = Request.highest_quantity() + 1;  // orders 0 … highest are formed
   Result out;
-  const Block identity = Block::Identity();
 
-  // ---- forward pass: values and local Jacobians ----
-  // local[n][j] = ∂ω^(j+1)/∂d_j of derivative order n (n = 0: the value increment λ_j J_r(λ_j d_j)).
-  std::array<G, K> A;  // A[j] = Exp(λ_j d_j)
-  std::array<std::array<Block, K>, kOrders> local;
-  G X = X_support[0];
-  Tangent omega = Tangent::Zero(), omega_dot = Tangent::Zero(), omega_ddot = Tangent::Zero();
+  // ---- the factors A_j = Exp(λ_j d_j) and J_j = λ_j J_r(λ_j d_j)   (J0) ----
+  // All together first: each Exp calls sincos, around which every live floating-point
+  // register is spilled, and few are live here.
+  std::array<G, K> A;
+  std::array<Block, K> J;
   for (int j = 1; j < K; ++j) {
-    const Tangent& dj = d[j];
-    const Scalar l0 = lambda(j, 0);
-    // Exp(λ(d + δ)) ≈ Exp(λd)·Exp(λ J_r(λd) δ)   (math.md §1.2, eq. 10)    (J0)
-    Block J;
     if constexpr (kOrders > 0) {
-      auto [A_j, J_r] = detail::exp_and_right_jacobian<G>(l0 * dj);
+      const auto [A_j, J_r] = detail::exp_and_right_jacobian<G>(lambda(j, 0) * d[j]);
       A[j] = A_j;
-      J = l0 * J_r;
-      local[0][j] = J;
+      J[j] = lambda(j, 0) * J_r;
     } else {
-      A[j] = G::exp(l0 * dj);
+      A[j] = G::exp(lambda(j, 0) * d[j]);
     }
-    X = X * A[j];
+  }
+
+  // ---- tail pass, j = K−1 … 1: Q_j = A_{j+1}⋯A_{K−1}, P_j = Adj_{Q_j⁻¹}   (93) ----
+  // and the tail's body velocity s_j, acceleration ṡ_j and jerk s̈_j, with v_j = P_j d_j (94):
+  //   s_{j−1} = s_j + λ̇_j v_j,   ṡ_{j−1} = ṡ_j + λ̈_j v_j + λ̇_j [v_j, s_j],
+  //   s̈_{j−1} = s̈_j + λ⃛_j v_j + 2λ̈_j [v_j, s_j] + λ̇_j ([[v_j, s_j], s_j] + [v_j, ṡ_j])
+  // (v̇_j = [v_j, s_j]). The tail of j = 0 is the whole product: X = X_0 Q_0 and the body
+  // derivatives are those of Q_0, ω^(n) = s^(n)_0 — the evaluation's recurrence (75) summed from
+  // the other end, which gives the P_j the Jacobians need anyway.
+  std::array<Block, K> P;
+  std::array<std::array<Tangent, K>, 3> tail;  // tail[n][j] = s_j^(n): s_j, ṡ_j, s̈_j
+  G Q = G::identity();
+  P[K - 1].setIdentity();
+  for (int n = 0; n < kMaxDerivative; ++n) tail[n][K - 1].setZero();
+  detail::for_each_index_descending<K - 1>([&]<int j>() {
+    constexpr bool kLast = j == K - 1;  // Q_{K−1} = identity: P = 𝟙, s = ṡ = s̈ = 0
     if constexpr (kMaxDerivative >= kVelocity) {
-      const auto adj_inv = A[j].inverse_adjoint_map();  // Adj_{A_j⁻¹}
-      const Scalar l1 = lambda(j, 1);
-      const Tangent y1 = adj_inv * omega;  // Adj_{A_j⁻¹} ω^(j)
-      omega = y1 + l1 * dj;
-      // ∂(Adj_{A_j⁻¹} y)/∂d_j = ad(Adj_{A_j⁻¹} y)·J  (generalises eq. 51)        (J1)
-      if constexpr (kOrders > 1) local[1][j] = detail::ad_times<G>(y1, J) + l1 * identity;
+      const Tangent v = kLast ? d[j] : (P[j] * d[j]).eval();
+      const Tangent& s = tail[0][j];
+      tail[0][j - 1] = s + lambda(j, 1) * v;
       if constexpr (kMaxDerivative >= kAcceleration) {
-        const Scalar l2 = lambda(j, 2);
-        const Tangent y2 = adj_inv * omega_dot;
-        const Tangent omega_d = G::bracket(omega, dj);  // [ω^(j+1), d_j]
-        omega_dot = y2 + l2 * dj + l1 * omega_d;
-        Block d_omega_d;  // ∂[ω^(j+1), d_j]/∂d_j = ad(ω^(j+1)) − ad(d_j)·∂ω^(j+1)/∂d_j
+        const Tangent v_s = G::bracket(v, s);
+        tail[1][j - 1] = tail[1][j] + lambda(j, 2) * v + lambda(j, 1) * v_s;
+        if constexpr (kMaxDerivative >= kJerk)
+          tail[2][j - 1] = tail[2][j] + lambda(j, 3) * v + Scalar(2) * lambda(j, 2) * v_s +
+                           lambda(j, 1) * (G::bracket(v_s, s) + G::bracket(v, tail[1][j]));
+      }
+    }
+    if constexpr (kLast) Q = A[j];
+    else Q = A[j] * Q;
+    P[j - 1] = Q.inverse().adjoint();
+  });
+  out.sample.value = X_support[0] * Q;
+  if constexpr (kMaxDerivative >= kVelocity) out.sample.body_velocity = tail[0][0];
+  if constexpr (kMaxDerivative >= kAcceleration) out.sample.body_acceleration = tail[1][0];
+  if constexpr (kMaxDerivative >= kJerk) out.sample.body_jerk = tail[2][0];
+  if constexpr (kOrders > 0) {
+
+    // ---- Jacobians with respect to d_j, in the output frame (docs/jacobians.md §3) ----
+    // Ĝ_j = ∂X/∂d_j = P_j J_j: the increment Exp(J_j δ) moved right past the tail   (O0)
+    // With E_n = dⁿĜ_j/dtⁿ, d/dt(λ_j J_r(λ_j d_j)) = λ̇_j Adj_{A_j⁻¹} (so that d/dt Ĝ_j =
+    // −ad(s_j) Ĝ_j + λ̇_j P_{j−1}), Ṗ_{j−1} = −ad(s_{j−1}) P_{j−1} and c^(n) = ω^(n) − s_j^(n):
+    //   ∂ω/∂d_j = ad(c) Ĝ_j + λ̇_j P_{j−1}                                                 (O1)
+    //   ∂ω̇/∂d_j = ad(ċ) Ĝ_j + ad(c) E_1 + λ̈_j P_{j−1} + λ̇_j Ṗ_{j−1}                     (O2)
+    //   ∂ω̈/∂d_j = ad(c̈) Ĝ_j + 2ad(ċ) E_1 + ad(c) E_2 + λ⃛_j P_{j−1} + 2λ̈_j Ṗ_{j−1} + λ̇_j P̈_{j−1}   (O3)
+    // and the chain rule to the control points: ∂d_j/∂X_{i+j} = J_r⁻¹(d_j), ∂d_j/∂X_{i+j−1} =
+    // −J_l⁻¹(d_j) = ad(d_j) − J_r⁻¹(d_j) (the two inverse Jacobians differ only in the odd term of
+    // their Bernoulli series, so one per increment suffices)   (C)
+    const auto ad_times = [](const Tangent& a, const Block& M) { return detail::ad_times<G>(a, M); };
+    detail::for_each_index_descending<K - 1>([&]<int j>() {
+      constexpr bool kLast = j == K - 1;
+      Block G0;
+      if constexpr (kLast) G0 = J[j];
+      else G0 = detail::product(P[j], J[j]);
+      const Block& P_prev = P[j - 1];
+      std::array<Block, kOrders> g;  // g[n] = ∂(order n)/∂d_j
+      if constexpr (Request.value) g[0] = G0;
+      if constexpr (kOrders > 1) {
+        const Scalar l1 = lambda(j, 1);
+        const Tangent c = out.sample.body_velocity - tail[0][j];
+        if constexpr (Request.velocity) g[1] = ad_times(c, G0) + l1 * P_prev;
         if constexpr (kOrders > 2) {
-          d_omega_d = G::ad(omega) - detail::ad_times<G>(dj, local[1][j]);
-          local[2][j] = detail::ad_times<G>(y2, J) + l2 * identity + l1 * d_omega_d;  // (J2)
-        }
-        if constexpr (kMaxDerivative >= kJerk) {
-          const Scalar l3 = lambda(j, 3);
-          const Tangent y3 = adj_inv * omega_ddot;
-          const Tangent z = l2 * omega + Scalar(2) * l1 * omega_dot - l1 * l1 * omega_d;
-          omega_ddot = y3 + l3 * dj + G::bracket(z, dj);  // (75)
+          const Scalar l2 = lambda(j, 2);
+          const Tangent c_dot = out.sample.body_acceleration - tail[1][j];
+          Block E1 = l1 * P_prev;
+          if constexpr (!kLast) E1 -= ad_times(tail[0][j], G0);
+          const Block P_prev_dot = -ad_times(tail[0][j - 1], P_prev);
+          if constexpr (Request.acceleration)
+            g[2] = ad_times(c_dot, G0) + ad_times(c, E1) + l2 * P_prev + l1 * P_prev_dot;
           if constexpr (kOrders > 3) {
-            const Block dz = l2 * local[1][j] + Scalar(2) * l1 * local[2][j] - l1 * l1 * d_omega_d;
-            local[3][j] = detail::ad_times<G>(y3, J) + l3 * identity + G::ad(z) - detail::ad_times<G>(dj, dz);  // (J3)
+            const Tangent c_ddot = out.sample.body_jerk - tail[2][j];
+            Block E2 = l2 * P_prev + l1 * P_prev_dot;
+            if constexpr (!kLast) E2 -= ad_times(tail[1][j], G0) + ad_times(tail[0][j], E1);
+            const Block P_prev_ddot = -ad_times(tail[1][j - 1], P_prev) - ad_times(tail[0][j - 1], P_prev_dot);
+            g[3] = ad_times(c_ddot, G0) + Scalar(2) * ad_times(c_dot, E1) + ad_times(c, E2) +
+                   lambda(j, 3) * P_prev + Scalar(2) * l2 * P_prev_dot + l1 * P_prev_ddot;
           }
         }
       }
-    }
-  }
-  out.sample.value = X;
-  out.sample.body_velocity = omega;
-  out.sample.body_acceleration = omega_dot;
-  out.sample.body_jerk = omega_ddot;
-  if constexpr (kOrders == 0) return out;  // an evaluation without Jacobians
-
-  // ---- backward pass: move the local Jacobians to the output, chain rule to control points ----
-  G tail_inverse = G::identity();  // (A_{j+1}⋯A_{K−1})⁻¹
-  Block P = identity;              // P_j = Adj_{(A_{j+1}⋯A_{K−1})⁻¹}   (93)
-  Tangent s = Tangent::Zero();     // s_j: body velocity of the tail A_{j+1}⋯A_{K−1}   (94)
-  Tangent s_dot = Tangent::Zero(); // ṡ_j: its body acceleration
-  for (int j = K - 1; j >= 1; --j) {
-    // −∂d_j/∂X_{i+j−1} = J_l⁻¹(d_j) = J_r⁻¹(d_j) − ad(d_j): the two inverse Jacobians differ only
-    // in the odd term of their Bernoulli series, so the second costs one product with ad(d_j).
-    const Block ad_d = G::ad(d[j]);
-    std::array<Block, kOrders> g;                              // g[n] = ∂(order n)/∂d_j
-    if constexpr (Request.value) g[0] = P * local[0][j];  // (T0)
-    if constexpr (kOrders > 1) g[1] = P * local[1][j];    // (T1)
-    if constexpr (kOrders > 2) {
-      const Block ad_s_g1 = detail::ad_times<G>(s, g[1]);
-      g[2] = P * local[2][j] - ad_s_g1;  // (T2) = eq. (59)/(92) with l = k
-      if constexpr (kOrders > 3)
-        g[3] = P * local[3][j] - Scalar(2) * detail::ad_times<G>(s, g[2]) - detail::ad_times<G>(s, ad_s_g1) -
-               detail::ad_times<G>(s_dot, g[1]);  // (T3)
-    }
-    detail::for_each_order<kOrders>([&]<int N>() {
-      if constexpr (Request.quantity(N)) {
-        auto& blocks = out.template blocks_of_order<N>();
-        const Block from_right = g[N] * right_inv[j];  // ∂d_j/∂X_{i+j} = J_r⁻¹(d_j)   (C)
-        if (j == K - 1) blocks[j] = from_right;
-        else blocks[j] += from_right;
-        blocks[j - 1] = g[N] * ad_d - from_right;
-      }
+      const Block minus_left_inv = G::ad(d[j]) - right_inv[j];
+      detail::for_each_order<kOrders>([&]<int N>() {
+        if constexpr (Request.quantity(N)) {
+          auto& blocks = out.template blocks_of_order<N>();
+          if constexpr (kLast) blocks[j] = detail::product(g[N], right_inv[j]);
+          else blocks[j] += detail::product(g[N], right_inv[j]);
+          blocks[j - 1] = detail::product(g[N], minus_left_inv);
+        }
+      });
     });
-    if (j > 1 || Request.value) {  // step the tail to j − 1 (P_0 is the value's direct term)
-      if constexpr (kOrders > 2) {
-        const Tangent v = P * d[j];  // P_j d_j
-        if constexpr (kOrders > 3) s_dot += lambda(j, 2) * v + lambda(j, 1) * G::bracket(v, s);
-        s += lambda(j, 1) * v;
-      }
-      tail_inverse = tail_inverse * A[j].inverse();
-      P = tail_inverse.adjoint();
-    }
+    if constexpr (Request.value) out.value[0] += P[0];  // ∂X/∂X_i directly: P_0 = Adj_{Q_0⁻¹}   (C)
   }
-  if constexpr (Request.value) out.value[0] += P;  // ∂X/∂X_i directly: Adj_{(A_1⋯A_{K−1})⁻¹}   (C)
   return out;
 }
 

@@ -8,6 +8,7 @@
 //   X(u) = X_i · Π_{j=1}^{K−1} A_j,   A_j = Exp(λ_j(u) d_j).
 
 #include <array>
+#include <utility>
 
 #include "liespline/basis/basis_coefficients.hpp"
 #include "liespline/core/inline.hpp"
@@ -26,31 +27,47 @@ std::array<typename G::Tangent, K> segment_increments(const G* X) {
   return d;
 }
 
-/// Value and body derivatives of a cumulative spline segment (any Lie group).
+/// The cumulative product X = X_i·A_1⋯A_{K−1} with the body derivatives of eq. (75), one
+/// factor at a time; factor(j) returns A_j = Exp(λ_j d_j). This is the one implementation of the
+/// recurrence: the evaluation passes G::exp, the Jacobians a factor that also keeps A_j and
+/// J_r(λ_j d_j) for their backward pass.
 ///   velocity      ω^(j+1) = Adj_{A_j⁻¹} ω^(j) + λ̇_j d_j
 ///   acceleration  ω̇^(j+1) = Adj_{A_j⁻¹} ω̇^(j) + λ̈_j d_j + [λ̇_j ω^(j+1), d_j]
 ///   jerk          ω̈^(j+1) = Adj_{A_j⁻¹} ω̈^(j) + λ⃛_j d_j
 ///                          + [λ̈_j ω^(j+1) + 2λ̇_j ω̇^(j+1) − λ̇_j² [ω^(j+1), d_j], d_j]   (75)
-/// all starting from zero (eq. 76). For SO(3), Adj_{A⁻¹} = Aᵀ and [a, b] = a × b, which is
-/// exactly the specialised recurrence of eq. (77).
-template <int MaxDerivative, int K, LieGroup G>
-SplineSample<G, MaxDerivative> cumulative_segment_recurrence(
+/// all starting from zero (eq. 76), so that the first factor gives ω^(n)_(2) = λ_1^(n) d_1 (the
+/// brackets [d_1, d_1] vanish). For SO(3), Adj_{A⁻¹} = Aᵀ and [a, b] = a × b, which is exactly
+/// the specialised recurrence of eq. (77).
+template <int MaxDerivative, int K, LieGroup G, class Factor>
+SplineSample<G, MaxDerivative> cumulative_product(
     const G& X_i, const std::array<typename G::Tangent, K>& d,
-    const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda) {
+    const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda, Factor&& factor) {
   using Scalar = typename G::Scalar;
   using Tangent = typename G::Tangent;
   SplineSample<G, MaxDerivative> out;
-  G X = X_i;
-  Tangent omega = Tangent::Zero(), omega_dot = Tangent::Zero(), omega_ddot = Tangent::Zero();
-  for (int j = 1; j < K; ++j) {
-    const G A = G::exp(lambda(j, 0) * d[j]);
-    X = X * A;
-    if constexpr (MaxDerivative >= kVelocity) {
-      const auto adj_inv = A.inverse_adjoint_map();  // Adj_{A_j⁻¹}
-      const Scalar l1 = lambda(j, 1);
-      omega = adj_inv * omega + l1 * d[j];
-      if constexpr (MaxDerivative >= kAcceleration) {
+  if constexpr (K == 1) {
+    out.value = X_i;
+    return out;
+  } else {
+    out.value = X_i * factor(1);
+    if constexpr (MaxDerivative >= kVelocity) out.body_velocity = lambda(1, 1) * d[1];
+    if constexpr (MaxDerivative >= kAcceleration) out.body_acceleration = lambda(1, 2) * d[1];
+    if constexpr (MaxDerivative >= kJerk) out.body_jerk = lambda(1, 3) * d[1];
+    Tangent& omega = out.body_velocity;
+    Tangent& omega_dot = out.body_acceleration;
+    Tangent& omega_ddot = out.body_jerk;
+    // A loop with a compile-time index: straight-line code that keeps the state in registers.
+    [&]<int... I>(std::integer_sequence<int, I...>) { ([&] { constexpr int j = I + 2;
+      const G A = factor(j);
+      out.value = out.value * A;
+      if constexpr (MaxDerivative == kVelocity) {
+        // One vector to move: the group's own action is cheaper than forming the operator.
+        omega = A.inverse_adjoint_times(omega) + lambda(j, 1) * d[j];
+      } else if constexpr (MaxDerivative >= kAcceleration) {
+        const auto adj_inv = A.inverse_adjoint_map();  // Adj_{A_j⁻¹}, applied to ω, ω̇ (, ω̈)
+        const Scalar l1 = lambda(j, 1);
         const Scalar l2 = lambda(j, 2);
+        omega = adj_inv * omega + l1 * d[j];
         const Tangent omega_d = G::bracket(omega, d[j]);  // [ω^(j+1), d_j]
         omega_dot = adj_inv * omega_dot + l2 * d[j] + l1 * omega_d;
         if constexpr (MaxDerivative >= kJerk) {
@@ -59,13 +76,19 @@ SplineSample<G, MaxDerivative> cumulative_segment_recurrence(
                        G::bracket(l2 * omega + Scalar(2) * l1 * omega_dot - l1 * l1 * omega_d, d[j]);
         }
       }
-    }
+    }(), ...); }(std::make_integer_sequence<int, K - 2>{});
+    return out;
   }
-  out.value = X;
-  out.body_velocity = omega;
-  out.body_acceleration = omega_dot;
-  out.body_jerk = omega_ddot;
-  return out;
+}
+
+/// Value and body derivatives of a cumulative spline segment (any Lie group): the product
+/// above with A_j = Exp(λ_j d_j).
+template <int MaxDerivative, int K, LieGroup G>
+SplineSample<G, MaxDerivative> cumulative_segment_recurrence(
+    const G& X_i, const std::array<typename G::Tangent, K>& d,
+    const BasisCoefficients<typename G::Scalar, K, MaxDerivative>& lambda) {
+  return cumulative_product<MaxDerivative, K>(X_i, d, lambda,
+                                              [&](int j) { return G::exp(lambda(j, 0) * d[j]); });
 }
 
 /// The recurrence above, fully inlined for floating-point scalars (see core/inline.hpp).
