@@ -51,6 +51,28 @@ if(LIESPLINE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+# ---- Python package (python/): pybind11 for Debian's /usr/bin/python3, never a pyenv or venv
+# python3 that may come first on PATH ----
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the liespline package is built for")
+set(PYTHON_EXECUTABLE ${Python_EXECUTABLE} CACHE FILEPATH "The same, for pybind11's legacy FindPythonLibsNew")
+find_package(Python 3.11 QUIET COMPONENTS Interpreter Development.Module)
+set(liespline_python_default OFF)
+if(Python_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(liespline_python_default ON)
+  endif()
+endif()
+option(LIESPLINE_BUILD_PYTHON "Build the Python package liespline (default: ON when pybind11 is found)"
+       ${liespline_python_default})
+if(LIESPLINE_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "LIESPLINE_BUILD_PYTHON needs pybind11-dev and python3-dev for ${Python_EXECUTABLE}")
+  endif()
+  add_subdirectory(python)
+endif()
+
 # ---- install and package config: find_package(liespline) ----
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS liespline_core EXPORT liesplineTargets)

@@ -14,3 +14,10 @@ liespline_add_benchmark(bench_jacobians)
 if(TARGET liespline::ceres)
   liespline_add_benchmark(bench_trajectory_estimation liespline::ceres)
 endif()
+# The C++ side of the Python binding benchmark (bench/run_python_benchmark.sh).
+liespline_add_benchmark(bench_python_loop)
+# The EuRoC V1_01 full fit through liespline::fit (analytic vs autodiff); skips without the data.
+if(TARGET liespline::fit)
+  liespline_add_benchmark(bench_euroc_fit liespline::fit)
+  target_compile_definitions(bench_euroc_fit PRIVATE LIESPLINE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+endif()

@@ -1,0 +1,175 @@
+"""Type hints of the extension module liespline._core (re-exported by the package liespline)."""
+
+import os
+from typing import Any, Callable, ClassVar, Iterable, Mapping, Optional, Self, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+PathLike = Union[str, "os.PathLike[str]"]
+Names = Union[str, Iterable[str]]
+TimesNs = Union[int, np.integer, npt.ArrayLike]
+TimesS = Union[float, npt.ArrayLike]
+FloatArray = npt.NDArray[np.float64]
+Result = dict[str, Any]
+"""evaluate()'s result: quantity name -> float64 array (M, ...); with jacobians= also
+'first_index' -> int64 array (M,) and 'jacobians' -> {name: float64 array (M, K, rows, dof)}."""
+
+class Error(Exception):
+    """Base class of every liespline error."""
+
+class InvalidArgumentError(Error, ValueError):
+    """A wrong shape, NaN, dt <= 0, too few control points, an unknown name (C++ InvalidArgument)."""
+
+class InvalidControlPointError(InvalidArgumentError):
+    """A control point that is not a group element (C++ InvalidControlPoint); names its index."""
+
+class OutOfRangeError(Error, ValueError):
+    """A time outside [t_min_ns, t_max_ns] (C++ OutOfRange)."""
+    t_ns: int
+    t_min_ns: int
+    t_max_ns: int
+    index: Optional[int]
+    """Position of the offending time in the array passed."""
+    list: Optional[str]
+    """'poses' or 'imu' for a measurement of fit_trajectory."""
+
+class FormatError(Error, ValueError):
+    """Malformed file content (C++ io::FormatError)."""
+    source: Optional[str]
+    line: Optional[int]
+    column: Optional[int]
+
+class FileError(Error, OSError):
+    """A file that cannot be read or written (C++ io::FileError)."""
+
+class Spline:
+    """Base class of the spline classes (not constructible itself); splines are immutable."""
+    def __init__(
+        self,
+        control_points: npt.ArrayLike,
+        *,
+        order: int,
+        t0_ns: Optional[int] = None,
+        dt_ns: Optional[int] = None,
+        t0_s: Optional[float] = None,
+        dt_s: Optional[float] = None,
+    ) -> None:
+        """Give t0 and dt either as int nanoseconds or as float seconds (rounded to the nearest ns)."""
+    @classmethod
+    def load(cls, path: PathLike) -> Self:
+        """Reads a liespline-spline/1 file of this class's group."""
+    @classmethod
+    def from_json(cls, text: str, source: str = "<string>") -> Self: ...
+    QUANTITIES: ClassVar[Tuple[str, ...]]
+    """Names evaluate() accepts in quantities=, in the order results list them."""
+    JACOBIANS: ClassVar[Tuple[str, ...]]
+    """Names evaluate() accepts in jacobians=."""
+    @property
+    def group(self) -> str:
+        """'SO3', 'SE3', 'R3xSO3' or 'Rn'."""
+    @property
+    def order(self) -> int: ...
+    @property
+    def t0_ns(self) -> int: ...
+    @property
+    def dt_ns(self) -> int: ...
+    @property
+    def t_min_ns(self) -> int: ...
+    @property
+    def t_max_ns(self) -> int: ...
+    @property
+    def interval(self) -> Tuple[int, int]:
+        """(t_min_ns, t_max_ns), closed."""
+    @property
+    def num_control_points(self) -> int: ...
+    @property
+    def control_points(self) -> FloatArray:
+        """A new (N, P) array of the control points' parameters."""
+    def evaluate(
+        self,
+        t_ns: TimesNs,
+        *,
+        derivatives: Optional[int] = None,
+        quantities: Optional[Names] = None,
+        jacobians: Optional[Names] = None,
+        gravity: Optional[npt.ArrayLike] = None,
+        threads: Optional[int] = None,
+    ) -> Result:
+        """Evaluates at int64 ns times; see the class's docstring for the names."""
+    def evaluate_seconds(self, t_s: TimesS, *, derivatives: Optional[int] = None, quantities: Optional[Names] = None,
+                         jacobians: Optional[Names] = None, gravity: Optional[npt.ArrayLike] = None,
+                         threads: Optional[int] = None) -> Result:
+        """evaluate() with float seconds, each rounded to the nearest ns (~0.2 us resolution at Unix-epoch times)."""
+    def save(self, path: PathLike) -> None: ...
+    def to_json(self) -> str: ...
+
+class SO3Spline(Spline):
+    """SO(3); control_points (N, 4) unit quaternions [qx, qy, qz, qw]."""
+
+class SE3Spline(Spline):
+    """Joint SE(3); control_points (N, 7) [qx, qy, qz, qw, tx, ty, tz]."""
+
+class SplitSpline(Spline):
+    """R^3 x SO(3); control_points (N, 7) [qx, qy, qz, qw, tx, ty, tz]."""
+
+class RnSpline(Spline):
+    """R^n, n = 1..6; control_points (N, n)."""
+    @property
+    def dim(self) -> int: ...
+
+def load(path: PathLike) -> Spline:
+    """Reads a liespline-spline/1 file of any group; returns the matching class."""
+
+def from_json(text: str, source: str = "<string>") -> Spline: ...
+
+ROUNDED_QUATERNION_TOLERANCE: float
+"""1e-3: a quaternion-norm tolerance for files that print 4-6 decimals (TUM, EuRoC)."""
+
+def read_tum_trajectory(
+    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-6
+) -> dict[str, Any]:
+    """{'t_ns': (M,) int64, 'quaternion': (M, 4), 'position': (M, 3), 'report': dict}."""
+
+def read_euroc_ground_truth(
+    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-6
+) -> dict[str, Any]:
+    """{'t_ns', 'quaternion', 'position', 'velocity', 'gyroscope_bias', 'accelerometer_bias', 'report'}."""
+
+def read_euroc_imu(path: PathLike, *, duplicates: str = "error") -> dict[str, Any]:
+    """{'t_ns': (M,) int64, 'gyro': (M, 3), 'accel': (M, 3), 'report': dict}."""
+
+def read_imu_noise(path: PathLike) -> dict[str, Any]:
+    """The noise densities, random walks, rate_hz and T_BS ((4, 4) or None) of a sensor.yaml."""
+
+def fit_trajectory(
+    poses: Optional[Mapping[str, npt.ArrayLike]] = None,
+    imu: Optional[Mapping[str, npt.ArrayLike]] = None,
+    *,
+    model: str = "split",
+    order: int = 4,
+    knot_spacing_ns: int = 100_000_000,
+    interval_begin_ns: Optional[int] = None,
+    interval_end_ns: Optional[int] = None,
+    out_of_range: str = "throw",
+    duplicates: str = "error",
+    position_sigma_m: float = 0.01,
+    rotation_sigma_rad: float = 0.01,
+    use_pose_rotation: bool = True,
+    use_pose_position: bool = True,
+    imu_options: Optional[Mapping[str, Any]] = None,
+    smoothness: Optional[Mapping[str, Any]] = None,
+    jacobians: str = "analytic",
+    loss: str = "none",
+    loss_scale: float = 1.0,
+    threads: int = 1,
+    max_iterations: int = 50,
+    function_tolerance: float = 1e-8,
+    gradient_tolerance: float = 1e-10,
+    parameter_tolerance: float = 1e-8,
+    progress: Optional[Callable[[dict[str, Any]], None]] = None,
+) -> Tuple[Spline, dict[str, Any]]:
+    """Fits a spline trajectory (Ceres, C++); returns the spline and the report as a dict.
+    Only in builds with the C++ Ceres layer."""

@@ -1,0 +1,175 @@
+"""fit_trajectory from Python on simulated measurements of a known spline (poses and IMU with
+seeded noise), its options, callback and errors; and the example script on real EuRoC data."""
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import liespline
+import lie_reference as ref
+
+if not hasattr(liespline, "fit_trajectory"):
+    pytest.skip("this build has no Ceres layer (liespline::fit)", allow_module_level=True)
+
+DT_NS = 100_000_000
+T0_NS = 1_403_715_274_302_142_976
+GRAVITY = np.array([0.0, 0.0, -9.81])
+IMU_RATE_HZ = 200.0
+
+
+@pytest.fixture(scope="module")
+def truth():
+    rng = np.random.default_rng(42)
+    P = ref.random_control_points(rng, "R3xSO3", 25)
+    P[:, :4] = ref.random_quaternions(rng, 25, step=0.15)
+    return liespline.SplitSpline(P, order=4, t0_ns=T0_NS, dt_ns=DT_NS)
+
+
+def simulated_poses(truth, rng, sigma_p=1e-3, sigma_r=1e-3):
+    t = np.arange(truth.t_min_ns, truth.t_max_ns + 1, 10_000_000)
+    s = truth.evaluate(t)
+    noise = Rotation.from_rotvec(rng.normal(scale=sigma_r, size=(len(t), 3)))
+    return {"t_ns": t, "quaternion": (Rotation.from_quat(s["quaternion"]) * noise).as_quat(),
+            "position": s["translation"] + rng.normal(scale=sigma_p, size=(len(t), 3))}
+
+
+NOISE = {"gyroscope_noise_density": 1e-4, "gyroscope_random_walk": 1e-5, "accelerometer_noise_density": 1e-3,
+         "accelerometer_random_walk": 1e-4, "rate_hz": IMU_RATE_HZ}
+
+
+def simulated_imu(truth, rng, gyro_bias, accel_bias):
+    t = np.arange(truth.t_min_ns, truth.t_max_ns + 1, int(1e9 / IMU_RATE_HZ))
+    s = truth.evaluate(t, quantities=["angular_velocity", "specific_force"], gravity=GRAVITY)
+    sg = NOISE["gyroscope_noise_density"] * np.sqrt(IMU_RATE_HZ)
+    sa = NOISE["accelerometer_noise_density"] * np.sqrt(IMU_RATE_HZ)
+    return {"t_ns": t, "gyro": s["angular_velocity"] + gyro_bias + rng.normal(scale=sg, size=(len(t), 3)),
+            "accel": s["specific_force"] + accel_bias + rng.normal(scale=sa, size=(len(t), 3))}
+
+
+def errors_against(truth, spline):
+    t = np.linspace(truth.t_min_ns, truth.t_max_ns, 500).astype(np.int64)
+    a, b = truth.evaluate(t), spline.evaluate(t)
+    position = np.abs(a["translation"] - b["translation"]).max()
+    rotation = (Rotation.from_quat(a["quaternion"]).inv() * Rotation.from_quat(b["quaternion"])).magnitude().max()
+    return position, rotation
+
+
+def test_pose_fit_recovers_the_trajectory(truth):
+    poses = simulated_poses(truth, np.random.default_rng(1))
+    calls = []
+    spline, report = liespline.fit_trajectory(poses, order=4, knot_spacing_ns=DT_NS, position_sigma_m=1e-3,
+                                              rotation_sigma_rad=1e-3, progress=calls.append)
+    assert type(spline) is liespline.SplitSpline
+    assert (spline.order, spline.dt_ns, spline.interval) == (4, DT_NS, truth.interval)
+    position, rotation = errors_against(truth, spline)
+    assert position < 1.5e-3 and rotation < 1.5e-3, (position, rotation)
+    assert report["converged"] and report["final_cost"] < report["initial_cost"]
+    assert report["num_control_points"] == spline.num_control_points == truth.num_control_points
+    rms = {entry["sensor"]: entry for entry in report["residual_rms"]}
+    assert set(rms) == {"position", "rotation"}
+    assert rms["position"]["count"] == len(poses["t_ns"]) and rms["position"]["unit"] == "m"
+    np.testing.assert_allclose(rms["position"]["rms"], 1e-3, rtol=0.3)  # the simulated noise
+    assert report["gyroscope_bias_spline"] is None
+    assert len(calls) >= 1 and set(calls[0]) == {"iteration", "cost", "cost_change", "gradient_max_norm",
+                                                 "elapsed_s", "step_accepted"}
+    assert calls[-1]["cost"] == pytest.approx(report["final_cost"])
+
+
+@pytest.mark.parametrize("model, cls", [("se3", liespline.SE3Spline), ("so3", liespline.SO3Spline)])
+def test_other_models(truth, model, cls):
+    poses = simulated_poses(truth, np.random.default_rng(2))
+    if model == "so3":
+        del poses["position"]  # orientation only: positions may be left out
+    spline, report = liespline.fit_trajectory(poses, model=model, order=5, knot_spacing_ns=DT_NS // 2)
+    assert type(spline) is cls and spline.order == 5 and report["converged"]
+    t = poses["t_ns"][::10]
+    angle = (Rotation.from_quat(truth.evaluate(t)["quaternion"]).inv() *
+             Rotation.from_quat(spline.evaluate(t)["quaternion"])).magnitude()
+    assert angle.max() < 3e-3
+
+
+def test_imu_fit_estimates_the_biases(truth):
+    rng = np.random.default_rng(3)
+    gyro_bias, accel_bias = np.array([0.01, -0.02, 0.005]), np.array([0.1, -0.05, 0.2])
+    poses = simulated_poses(truth, rng)
+    imu = simulated_imu(truth, rng, gyro_bias, accel_bias)
+    spline, report = liespline.fit_trajectory(
+        poses, imu, knot_spacing_ns=DT_NS, position_sigma_m=1e-3, rotation_sigma_rad=1e-3,
+        imu_options={"noise": NOISE, "gravity": GRAVITY, "estimate_gravity": False})
+    assert report["converged"]
+    np.testing.assert_allclose(report["gyroscope_bias"], gyro_bias, atol=2e-3)
+    np.testing.assert_allclose(report["accelerometer_bias"], accel_bias, atol=0.05)
+    assert {entry["sensor"] for entry in report["residual_rms"]} == {"position", "rotation", "gyroscope",
+                                                                     "accelerometer"}
+    position, rotation = errors_against(truth, spline)
+    assert position < 1.5e-3 and rotation < 1.5e-3
+
+
+def test_bias_splines_are_returned_as_rn_splines(truth):
+    rng = np.random.default_rng(4)
+    poses = simulated_poses(truth, rng)
+    imu = simulated_imu(truth, rng, np.zeros(3), np.zeros(3))
+    del imu["accel"]  # gyroscope only
+    _, report = liespline.fit_trajectory(
+        poses, imu, knot_spacing_ns=DT_NS,
+        imu_options={"noise": NOISE, "use_accelerometer": False, "bias_model": "random_walk_spline",
+                     "bias_knot_spacing_ns": 500_000_000})
+    bias = report["gyroscope_bias_spline"]
+    assert type(bias) is liespline.RnSpline and (bias.dim, bias.order, bias.dt_ns) == (3, 3, 500_000_000)
+    assert report["accelerometer_bias_spline"] is None
+    assert np.abs(bias.evaluate(bias.t_min_ns)["value"]).max() < 5e-3
+
+
+def test_fit_errors(truth):
+    poses = simulated_poses(truth, np.random.default_rng(5))
+    with pytest.raises(liespline.InvalidArgumentError, match=r"^model = 'spline' is invalid; valid: split, se3, so3$"):
+        liespline.fit_trajectory(poses, model="spline")
+    with pytest.raises(liespline.InvalidArgumentError, match=r"^poses\['t_ns'\] is missing$"):
+        liespline.fit_trajectory({"quaternion": poses["quaternion"]})
+    with pytest.raises(liespline.InvalidArgumentError, match=r"poses\['position'\] has 3 rows but t_ns has"):
+        liespline.fit_trajectory(dict(poses, position=poses["position"][:3]))
+    with pytest.raises(liespline.InvalidArgumentError, match=r"unknown key 'gravityy' in imu_options; valid: noise, "):
+        liespline.fit_trajectory(poses, {"t_ns": poses["t_ns"], "gyro": poses["position"]},
+                                 imu_options={"gravityy": (0, 0, -9.81)})
+    with pytest.raises(liespline.InvalidArgumentError, match=r"imu_options\['noise'\]"):
+        liespline.fit_trajectory(poses, imu_options={"noise": {"rate": 200}})
+    bad = dict(poses, quaternion=poses["quaternion"] * 1.1)
+    with pytest.raises(liespline.InvalidArgumentError, match=r"^poses\['quaternion'\]\[0\]: quaternion"):
+        liespline.fit_trajectory(bad)
+    with pytest.raises(liespline.OutOfRangeError) as e:
+        liespline.fit_trajectory(poses, interval_end_ns=int(poses["t_ns"][-3]))
+    assert (e.value.list, e.value.index, e.value.t_ns) == ("poses", len(poses["t_ns"]) - 2, poses["t_ns"][-2])
+    assert str(e.value).startswith(f"poses[{len(poses['t_ns']) - 2}]: time ")
+    _, report = liespline.fit_trajectory(poses, interval_end_ns=int(poses["t_ns"][-3]), out_of_range="drop")
+    assert report["dropped_poses"] == 2
+    unsorted = dict(poses, t_ns=poses["t_ns"][::-1].copy())
+    with pytest.raises(liespline.InvalidArgumentError):
+        liespline.fit_trajectory(unsorted)
+
+    def stop(progress):
+        raise KeyError("stop here")
+
+    with pytest.raises(KeyError, match="stop here"):
+        liespline.fit_trajectory(poses, progress=stop)
+
+
+EXAMPLE = pathlib.Path(__file__).resolve().parents[1] / "examples" / "fit_and_plot.py"
+SHARED = os.environ.get("LIESPLINE_SHARED_DIR")
+
+
+@pytest.mark.skipif(not SHARED or not (pathlib.Path(SHARED) / "data" / "euroc-v1_01_easy").is_dir(),
+                    reason="LIESPLINE_SHARED_DIR/data/euroc-v1_01_easy (the shared EuRoC data) is not available")
+def test_the_example_fits_real_data_and_writes_a_plot(tmp_path):
+    out = tmp_path / "fit.png"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    result = subprocess.run([sys.executable, str(EXAMPLE), "--seconds", "3", "--imu", "--out", str(out)],
+                            env=env, capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "converged=True" in result.stdout and "accelerometer rms" in result.stdout
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
