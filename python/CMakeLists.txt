@@ -66,7 +66,7 @@ install(FILES ${installed_files} DESTINATION ${LIESPLINE_PYTHON_INSTALL_DIR}/lie
 
 # ---- tests: pytest under CTest, one CTest test per file (ctest -j runs them in parallel) ----
 if(LIESPLINE_BUILD_TESTS)
-  set(python_tests test_spline_values test_jacobians test_errors test_io test_fit test_install)
+  set(python_tests test_spline_values test_jacobians test_errors test_io test_fit test_install test_readme)
   set(python_test_env
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
     "LIESPLINE_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
