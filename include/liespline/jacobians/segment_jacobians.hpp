@@ -25,6 +25,8 @@
 #include "liespline/basis/basis_coefficients.hpp"
 #include "liespline/core/inline.hpp"
 #include "liespline/groups/lie_group.hpp"
+#include "liespline/jacobians/block_products.hpp"
+#include "liespline/jacobians/increment_jacobians.hpp"
 #include "liespline/jacobians/jacobian_request.hpp"
 #include "liespline/spline/segment_evaluation.hpp"
 #include "liespline/spline/spline_sample.hpp"
@@ -81,65 +83,6 @@ struct SegmentJacobians {
 };
 
 namespace detail {
-
-/// Exp(x) and J_r(x), fused where the group offers it (one sin/cos for SO(3)).
-template <LieGroup G>
-std::pair<G, typename G::Jacobian> exp_and_right_jacobian(const typename G::Tangent& x) {
-  if constexpr (requires { G::exp_and_right_jacobian(x); }) {
-    return G::exp_and_right_jacobian(x);
-  } else {
-    return {G::exp(x), G::right_jacobian(x)};
-  }
-}
-
-/// d = Log(E) and J_r⁻¹(d), fused where the group offers it (SO(3): no trigonometric call).
-template <LieGroup G>
-std::pair<typename G::Tangent, typename G::Jacobian> log_and_right_jacobian_inverse(const G& E) {
-  if constexpr (requires { E.log_and_right_jacobian_inverse(); }) {
-    return E.log_and_right_jacobian_inverse();
-  } else {
-    const typename G::Tangent d = E.log();
-    return {d, G::right_jacobian_inverse(d)};
-  }
-}
-
-/// J_r⁻¹(d_j) for a known (cached) d_j = Log(X_{j−1}⁻¹X_j): from the increment itself where
-/// that is cheaper than from d_j.
-template <LieGroup G>
-typename G::Jacobian increment_right_jacobian_inverse(const G& X_prev, const G& X_next,
-                                                      const typename G::Tangent& d) {
-  if constexpr (requires { X_prev.right_jacobian_inverse_of_log(d); }) {
-    return (X_prev.inverse() * X_next).right_jacobian_inverse_of_log(d);
-  } else {
-    return G::right_jacobian_inverse(d);
-  }
-}
-
-/// A·B for fixed-size matrices as combinations of A's columns, in straight-line code (Eigen
-/// keeps a 3 × 3 product as a loop at -O2, which blocks keeping the blocks in registers).
-template <int C, class Out, class MA, class MB, int... I>
-void product_column(Out& out, const MA& A, const MB& B, std::integer_sequence<int, I...>) {
-  out.col(C) = ((A.col(I) * B(I, C)) + ...);
-}
-template <class Out, class MA, class MB, int... C>
-void product_columns(Out& out, const MA& A, const MB& B, std::integer_sequence<int, C...>) {
-  (product_column<C>(out, A, B, std::make_integer_sequence<int, MA::ColsAtCompileTime>{}), ...);
-}
-template <class MA, class MB>
-Eigen::Matrix<typename MA::Scalar, MA::RowsAtCompileTime, MB::ColsAtCompileTime> product(const MA& A, const MB& B) {
-  Eigen::Matrix<typename MA::Scalar, MA::RowsAtCompileTime, MB::ColsAtCompileTime> out;
-  if constexpr (MA::RowsAtCompileTime % 2 == 0) out.noalias() = A.lazyProduct(B);
-  else product_columns(out, A, B, std::make_integer_sequence<int, MB::ColsAtCompileTime>{});
-  return out;
-}
-
-/// ad(a)·M column by column through the bracket, cheaper than forming ad(a) (SO(3): 3 crosses).
-template <LieGroup G, class Matrix>
-typename G::Jacobian ad_times(const typename G::Tangent& a, const Matrix& M) {
-  typename G::Jacobian out;
-  for (int c = 0; c < G::DoF; ++c) out.col(c) = G::bracket(a, M.col(c));
-  return out;
-}
 
 /// Calls f.template operator()<N>() for N = 0 … Count−1.
 template <int Count, class F>
@@ -271,9 +214,8 @@ LIESPLINE_FLATTEN SegmentJacobians<G, K, Request> cumulative_segment_jacobians(
       detail::for_each_order<kOrders>([&]<int N>() {
         if constexpr (Request.quantity(N)) {
           auto& blocks = out.template blocks_of_order<N>();
-          if constexpr (kLast) blocks[j] = detail::product(g[N], right_inv[j]);
-          else blocks[j] += detail::product(g[N], right_inv[j]);
-          blocks[j - 1] = detail::product(g[N], minus_left_inv);
+          detail::multiply<!kLast>(blocks[j], g[N], right_inv[j]);
+          detail::multiply(blocks[j - 1], g[N], minus_left_inv);
         }
       });
     });
