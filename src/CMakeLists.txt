@@ -32,7 +32,7 @@ if(LIESPLINE_BUILD_CERES)
     else()
       set(FIT_JOINT false)
     endif()
-    foreach(FIT_ORDER RANGE 2 8)
+    foreach(FIT_ORDER RANGE 3 7)  # kMinFitOrder..kMaxFitOrder
       set(instance ${CMAKE_CURRENT_BINARY_DIR}/optimisation/fit_${FIT_MODEL}_order_${FIT_ORDER}.cpp)
       configure_file(optimisation/fit_instance.cpp.in ${instance} @ONLY)
       list(APPEND liespline_fit_sources ${instance})

@@ -3,10 +3,11 @@
 // residual definitions of include/liespline/optimisation/residuals, solved, and reported.
 //
 // To keep instantiations few, every IMU residual type takes all optional blocks (bias, gravity
-// for the accelerometer, R_BI, τ) and the fitter holds those it does not estimate constant; the
-// only compile-time variants are the bias representation (constant or spline) and the prior's
-// derivative order. The Jacobian mode picks the cost-function wrapper (analytic, autodiff) and,
-// for the baseline, the pose models and prior policy with the product rule.
+// for the accelerometer, R_BI, τ) and the fitter holds those it does not estimate constant; a
+// constant bias is the linear bias spline's first control point at u = 0, so the only
+// compile-time variant is the prior's derivative order. The Jacobian mode picks the cost-function wrapper (analytic, or dynamic
+// autodiff with one Jet type for all residuals, fitting/dynamic_autodiff.hpp) and, for the
+// baseline, the pose models and prior policy with the product rule.
 //
 // The time offset: IMU residuals are located at t + τ₀ and estimate δτ (τ = τ₀ + δτ, bounded).
 // When δτ moves a sample out of its segment (SegmentLocation::contains), τ₀ absorbs δτ and the
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "liespline/optimisation/fitting/baseline_pose_models.hpp"
+#include "liespline/optimisation/fitting/dynamic_autodiff.hpp"
 #include "liespline/optimisation/lie_group_manifold.hpp"
 #include "liespline/optimisation/residuals/baseline_derivatives.hpp"
 #include "liespline/optimisation/residuals/imu_residuals.hpp"
@@ -117,9 +119,11 @@ class SplineModelFit {
     imu_rotation_ = imu.imu_to_body.parameters();
     gravity_ = imu.gravity;
     tau0_ = imu.initial_time_offset_s;
+    // A constant bias is the bias spline's first control point at u = 0 (coefficients 1, 0); the
+    // second is a constant dummy block, so both models share one residual type.
     const std::size_t bias_points =
         imu.bias_model == BiasModel::kConstant
-            ? 1
+            ? kBiasSplineOrder
             : knot_layout(in_.t_min_ns, in_.t_max_ns, imu.bias_knot_spacing_ns, kBiasSplineOrder).num_control_points;
     if (imu.bias_model == BiasModel::kRandomWalkSpline) {
       bias_knots_.emplace(in_.t_min_ns, imu.bias_knot_spacing_ns, std::vector<R3d>(bias_points));
@@ -178,7 +182,7 @@ class SplineModelFit {
                              const std::vector<double*>& blocks) {
     std::unique_ptr<ceres::CostFunction> cost;
     if constexpr (Analytic) cost = make_analytic_cost_function(std::move(residual));
-    else cost = make_autodiff_cost_function(std::move(residual));
+    else cost = make_dynamic_autodiff_cost_function(std::move(residual));
     return problem.AddResidualBlock(cost.release(), loss, blocks);
   }
 
@@ -189,17 +193,17 @@ class SplineModelFit {
     const auto W_r = sqrt_information_from_sigma<3>(noise.rotation_sigma_rad);
     const auto W_p = sqrt_information_from_sigma<3>(noise.position_sigma_m);
     SqrtInformation<6> W_pose = SqrtInformation<6>::Zero();  // SE(3) tangent (ρ, φ)
-    W_pose.template topLeftCorner<3, 3>() = W_p;
+    if (use_position_) W_pose.template topLeftCorner<3, 3>() = W_p;
     W_pose.template bottomRightCorner<3, 3>() = W_r;
     ceres::LossFunction* loss = loss_.get();
     for (const PoseSample& pose : in_.poses) {
       const SegmentLocation at = locate(knots_, pose.t_ns);
       if constexpr (Joint) {
+        // The SE(3) right error (ρ, φ); rotations alone zero the ρ rows (φ does not depend on
+        // the translation), which saves an instantiation of the orientation residual.
         const auto blocks = trajectory_blocks(at.index, true, true);
-        if (use_rotation_ && use_position_) {
+        if (use_rotation_) {
           add<Analytic>(problem, PoseResidual<Model>(at, SE3d(pose.rotation, pose.position), W_pose), loss, blocks);
-        } else if (use_rotation_) {
-          add<Analytic>(problem, OrientationResidual<Model>(at, pose.rotation, W_r), loss, blocks);
         } else {
           add<Analytic>(problem, PositionResidual<Model>(at, pose.position, W_p), loss, blocks);
         }
@@ -216,15 +220,13 @@ class SplineModelFit {
     }
   }
 
-  template <class Model, bool Analytic, int BiasOrder>
+  template <class Model, bool Analytic>
   void add_imu_residuals(ceres::Problem& problem, const ImuFitOptions& imu) {
-    constexpr ResidualOptions kGyroscope{.bias_order = BiasOrder, .estimate_imu_rotation = true,
+    constexpr ResidualOptions kGyroscope{.bias_order = kBiasSplineOrder, .estimate_imu_rotation = true,
                                          .estimate_time_offset = true};
-    constexpr ResidualOptions kAccelerometer{.bias_order = BiasOrder, .estimate_gravity = true,
+    constexpr ResidualOptions kAccelerometer{.bias_order = kBiasSplineOrder, .estimate_gravity = true,
                                              .estimate_imu_rotation = true, .estimate_time_offset = true};
-    const ImuWeights W = imu_weights(ImuNoise{imu.noise.gyroscope_noise_density, imu.noise.gyroscope_random_walk,
-                                              imu.noise.accelerometer_noise_density,
-                                              imu.noise.accelerometer_random_walk, imu.noise.rate_hz});
+    const ImuWeights W = imu_weights(imu.noise);
     const double sigma_g = discrete_sigma(imu.noise.gyroscope_noise_density, imu.noise.rate_hz);
     const double sigma_a = discrete_sigma(imu.noise.accelerometer_noise_density, imu.noise.rate_hz);
     const TimeNs tau0_ns = seconds_to_ns(tau0_);
@@ -233,13 +235,10 @@ class SplineModelFit {
       const SegmentLocation at = locate(knots_, s.t_ns + tau0_ns);
       imu_locations_.push_back(at);
       ImuCalibration calibration;
-      std::size_t bias_first = 0;
-      if constexpr (BiasOrder >= 2) {
-        calibration.bias_location = locate(*bias_knots_, s.t_ns);
-        bias_first = calibration.bias_location.index;
-      }
+      calibration.bias_location = bias_knots_ ? locate(*bias_knots_, s.t_ns) : SegmentLocation{0, 0.0, 1.0};
+      const std::size_t bias_first = calibration.bias_location.index;
       const auto with_imu_blocks = [&](std::vector<double*> blocks, std::vector<Eigen::Vector3d>& bias, bool gravity) {
-        for (int b = 0; b < BiasOrder; ++b) blocks.push_back(bias[bias_first + b].data());
+        for (int b = 0; b < kBiasSplineOrder; ++b) blocks.push_back(bias[bias_first + b].data());
         if (gravity) blocks.push_back(gravity_.data());
         blocks.push_back(imu_rotation_.data());
         blocks.push_back(&delta_tau_);
@@ -257,7 +256,7 @@ class SplineModelFit {
         accelerometer_blocks_.push_back({id, sigma_a});
       }
     }
-    if constexpr (BiasOrder >= 2) {
+    if (bias_knots_) {
       const double dt_b = ns_to_seconds(imu.bias_knot_spacing_ns);
       const auto add_random_walk = [&](std::vector<Eigen::Vector3d>& bias, double random_walk, bool used) {
         if (!used) return;
@@ -306,10 +305,7 @@ class SplineModelFit {
     accelerometer_blocks_.clear();
     imu_locations_.clear();
     add_pose_residuals<Model, Analytic>(problem);
-    if (options_.imu) {
-      if (options_.imu->bias_model == BiasModel::kConstant) add_imu_residuals<Model, Analytic, 1>(problem, *options_.imu);
-      else add_imu_residuals<Model, Analytic, kBiasSplineOrder>(problem, *options_.imu);
-    }
+    if (options_.imu) add_imu_residuals<Model, Analytic>(problem, *options_.imu);
     if (options_.smoothness) {
       if (options_.smoothness->derivative == kAcceleration)
         add_smoothness_priors<kAcceleration, Derivatives, Analytic>(problem, *options_.smoothness);
@@ -330,8 +326,11 @@ class SplineModelFit {
     if (in_.imu_only && !rotations_.empty()) constant(rotations_.front().data(), true);  // orientation gauge
     if (!options_.imu) return;
     const ImuFitOptions& imu = *options_.imu;
-    for (auto& b : gyro_bias_) constant(b.data(), !imu.estimate_gyroscope_bias);
-    for (auto& b : accel_bias_) constant(b.data(), !imu.estimate_accelerometer_bias);
+    for (std::size_t m = 0; m < gyro_bias_.size(); ++m) {
+      const bool dummy = !bias_knots_ && m > 0;  // constant bias: only the first block is used
+      constant(gyro_bias_[m].data(), dummy || !imu.estimate_gyroscope_bias);
+      constant(accel_bias_[m].data(), dummy || !imu.estimate_accelerometer_bias);
+    }
     manifold(gravity_.data(), &sphere_manifold_);
     constant(gravity_.data(), !imu.estimate_gravity);
     manifold(imu_rotation_.data(), &so3_manifold_);
@@ -401,11 +400,17 @@ class SplineModelFit {
     return finish(*problem, std::move(report));
   }
 
-  /// Whether δτ moved an IMU sample out of the segment its residual was built for.
+  /// Whether δτ moved an IMU sample out of the segment its residual was built for by more than 1 %
+  /// of a knot interval. Up to there the segment's polynomial, continued past its knot, differs
+  /// from the neighbouring segment by O(|Δu|^(K−1)) ≤ 1e-4 relative (segment_location.hpp), far below
+  /// any noise, and the slack stops samples that sit on a knot from forcing a re-solve each time.
   bool time_offset_moved_samples() const {
     if (!options_.imu || !options_.imu->estimate_time_offset) return false;
-    for (const SegmentLocation& at : imu_locations_)
-      if (!at.contains(delta_tau_)) return true;
+    constexpr double kSlack = 0.01;
+    for (const SegmentLocation& at : imu_locations_) {
+      const double u = at.u_at(delta_tau_);
+      if (u < -kSlack || u > 1.0 + kSlack) return true;
+    }
     return false;
   }
 

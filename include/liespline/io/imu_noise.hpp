@@ -25,16 +25,12 @@
 
 #include <Eigen/Core>
 
+#include "liespline/core/imu_noise.hpp"
+
 namespace liespline::io {
 
-struct ImuNoise {
-  double gyroscope_noise_density = 0.0;      ///< [rad / s / sqrt(Hz)]  (gyro white noise)
-  double gyroscope_random_walk = 0.0;        ///< [rad / s^2 / sqrt(Hz)] (gyro bias diffusion)
-  double accelerometer_noise_density = 0.0;  ///< [m / s^2 / sqrt(Hz)]  (accel white noise)
-  double accelerometer_random_walk = 0.0;    ///< [m / s^3 / sqrt(Hz)]  (accel bias diffusion)
-  double rate_hz = 0.0;                      ///< "rate_hz" (EuRoC) or "update_rate" (Kalibr)
-  std::optional<Eigen::Matrix4d> T_BS;       ///< sensor → body; absent in Kalibr's imu.yaml
-};
+// The noise struct is a core type, shared with the residual weights and the fitter.
+using liespline::ImuNoise;
 
 /// Throws TextFormatError (source:line:column, the text, what was expected) for YAML outside the
 /// subset above, duplicate keys, a missing noise key or rate, a value that is not a finite

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "liespline/core/errors.hpp"
+#include "liespline/core/imu_noise.hpp"
 
 namespace liespline {
 
@@ -99,21 +100,13 @@ inline double random_walk_derivative_sigma(double random_walk, double sample_spa
          std::sqrt(detail::checked_positive(sample_spacing_s, "sample spacing [s]"));
 }
 
-/// IMU noise with EuRoC/Kalibr sensor.yaml names and units.
-struct ImuNoise {
-  double gyroscope_noise_density;      ///< rad/s/√Hz
-  double gyroscope_random_walk;        ///< rad/s²/√Hz
-  double accelerometer_noise_density;  ///< m/s²/√Hz
-  double accelerometer_random_walk;    ///< m/s³/√Hz
-  double rate_hz;                      ///< sample rate
-};
-
 struct ImuWeights {
   SqrtInformation<3> gyroscope;      ///< per sample
   SqrtInformation<3> accelerometer;  ///< per sample
 };
 
-/// Per-sample weights of the gyroscope and accelerometer residuals.
+/// Per-sample weights of the gyroscope and accelerometer residuals (ImuNoise: core/imu_noise.hpp;
+/// T_BS is not used here).
 inline ImuWeights imu_weights(const ImuNoise& noise) {
   return {sqrt_information_from_sigma<3>(discrete_sigma(noise.gyroscope_noise_density, noise.rate_hz)),
           sqrt_information_from_sigma<3>(discrete_sigma(noise.accelerometer_noise_density, noise.rate_hz))};

@@ -68,17 +68,20 @@ enum class OutOfRangePolicy {
 /// IMU bias over time.
 enum class BiasModel {
   kConstant,          ///< one value per sensor for the whole fit
-  kRandomWalkSpline,  ///< an R^3 spline of order kBiasSplineOrder, knots every bias_knot_spacing_ns,
+  kRandomWalkSpline,  ///< a linear R^3 spline (order kBiasSplineOrder = 2), knots every bias_knot_spacing_ns,
                       ///< with the random-walk prior b_{m+1} − b_m ~ N(0, σ_b²·Δt_b·𝟙) between control points
+                      ///< (the random walk sampled at the knots, linearly interpolated)
 };
 
-/// Order of the bias splines of BiasModel::kRandomWalkSpline (quadratic: continuous rate of change).
-inline constexpr int kBiasSplineOrder = 3;
+/// Order of the bias splines of BiasModel::kRandomWalkSpline (linear, continuous: a random walk has
+/// no smoother derivative to follow).
+inline constexpr int kBiasSplineOrder = 2;
 
 /// Spline orders the fitter is compiled for, per Jacobian mode (an order outside gives
-/// InvalidArgument naming the range).
-inline constexpr int kMinFitOrder = 2;
-inline constexpr int kMaxFitOrder = 8;
+/// InvalidArgument naming the range). Each order costs about a minute of compile time per model
+/// (the analytic Jacobians are flattened per order), so the range is the practical one.
+inline constexpr int kMinFitOrder = 3;
+inline constexpr int kMaxFitOrder = 7;
 inline constexpr int kMinAutodiffFitOrder = 4;
 inline constexpr int kMaxAutodiffFitOrder = 6;
 
@@ -175,8 +178,8 @@ struct FitOptions {
   std::function<void(const FitProgress&)> progress;  ///< called once per solver iteration
 };
 
-/// Measurements, each list sorted by strictly increasing time. Rotations must be unit quaternions
-/// (|‖q‖ − 1| ≤ SO3d::kUnitNormTolerance), all values finite.
+/// Measurements, each list sorted by strictly increasing time (equal times: FitOptions::duplicates),
+/// all values finite. Rotations are SO3d, unit by construction; the fitter re-checks the norm.
 struct FitInput {
   std::vector<PoseSample> poses;
   std::vector<ImuSample> imu;

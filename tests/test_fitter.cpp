@@ -1,0 +1,366 @@
+// fit_trajectory on simulated data: noisy pose and IMU measurements sampled from a known spline
+// of the fitted model, order and knots (so the model is exact), fitted from the fitter's own
+// start (interpolated noisy poses, zero biases, tilted gravity); the control points, biases and
+// gravity must come back within a few standard deviations.
+//
+// The bounds. For the position spline, p(t) = Σ_m B_m(t)·p_m is linear in the control points, so
+// the least-squares estimate from the poses alone has covariance σ_p²(BᵀB)⁻¹ (B the basis
+// matrix at the pose times); adding the IMU only adds information, so 5·σ_p·√[(BᵀB)⁻¹]_mm is a
+// conservative per-axis bound. The cumulative rotation spline is, to first order in the
+// increments, the same linear combination in the tangent space, so the same bound with σ_r
+// applies (the 0.25 rad increments here change the Jacobians by O(25 %), inside the factor 5).
+// Biases: the gyroscope bias is the mean of ω_meas − ω(t); its error combines the gyroscope noise
+// averaged over N_imu samples, σ_gd/√N_imu, and the error of the mean rotation rate that the
+// poses fix, ≈ σ_r·√(12/N_p)/T (slope of a line through N_p poses over T seconds): 1.2e-4 rad/s
+// here, which a Monte Carlo over 30 seeds of this generator reproduces (1.1–1.4e-4 per axis for
+// both models, K = 4…6). The accelerometer bias is separable from the gravity direction only
+// through the rotations the trajectory goes through (R·b_a with R constant is a tilt of g), so its
+// spread depends on the geometry rather than on the noise alone: the noise terms give
+// |g|·σ_r/√N_p + σ_ad/√N_imu ≈ 1.4e-3 m/s², the same Monte Carlo gives per-axis standard
+// deviations up to 3.5e-3 m/s² and a gravity tilt of 4.8e-4 rad RMS (all models and orders). The
+// bounds are 5σ: 5·σ_bg, 5 × 3.6e-3 m/s² and 5 × 5e-4 rad.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "liespline/basis/basis_coefficients.hpp"
+#include "liespline/optimisation/trajectory_fitter.hpp"
+#include "liespline/spline/pose_kinematics.hpp"
+#include "liespline/spline/split_spline.hpp"
+#include "liespline/spline/uniform_spline.hpp"
+
+namespace liespline {
+namespace {
+
+constexpr TimeNs kDt = 100'000'000;          // knots every 0.1 s
+constexpr TimeNs kPosePeriod = 10'000'000;   // poses at 100 Hz
+constexpr TimeNs kImuPeriod = 5'000'000;     // IMU at 200 Hz
+constexpr double kPoseSigmaP = 0.002;        // [m]
+constexpr double kPoseSigmaR = 0.002;        // [rad]
+const io::ImuNoise kNoise{1.6968e-4, 1.9393e-5, 2.0e-3, 3.0e-3, 200.0, std::nullopt};  // EuRoC sensor.yaml
+const Eigen::Vector3d kGyroBias(0.01, -0.02, 0.015);
+const Eigen::Vector3d kAccelBias(0.1, -0.05, 0.08);
+const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);
+
+/// Ground truth: control points as a random walk (0.25 rad and 0.2 m per knot).
+struct Truth {
+  std::vector<SO3d> rotations;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+Truth random_truth(std::size_t n, std::mt19937& rng) {
+  std::normal_distribution<double> normal;
+  const auto gaussian = [&] { return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)); };
+  Truth truth;
+  SO3d R;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (std::size_t m = 0; m < n; ++m) {
+    truth.rotations.push_back(R);
+    truth.positions.push_back(p);
+    R = R * SO3d::exp(0.25 / std::sqrt(3.0) * gaussian());
+    p += 0.2 / std::sqrt(3.0) * gaussian();
+  }
+  return truth;
+}
+
+/// Pose kinematics of the ground truth in the model's own representation.
+template <int K>
+struct TruthSpline {
+  TruthSpline(const Truth& truth, bool joint) : joint(joint) {
+    if (joint) {
+      std::vector<SE3d> X;
+      for (std::size_t m = 0; m < truth.rotations.size(); ++m) X.emplace_back(truth.rotations[m], truth.positions[m]);
+      se3.emplace(0, kDt, X);
+    } else {
+      split.emplace(0, kDt, truth.rotations, truth.positions);
+    }
+  }
+  PoseKinematics<double> at(TimeNs t) const {
+    return joint ? pose_kinematics<kAcceleration>(*se3, t) : pose_kinematics<kAcceleration>(*split, t);
+  }
+  TimeNs t_max() const { return joint ? se3->t_max_ns() : split->t_max_ns(); }
+  bool joint;
+  std::optional<UniformSpline<SE3d, K>> se3;
+  std::optional<SplitSpline<K>> split;
+};
+
+template <int K>
+FitInput simulate(const Truth& truth, bool joint, bool with_imu, std::mt19937& rng) {
+  const TruthSpline<K> spline(truth, joint);
+  std::normal_distribution<double> normal;
+  const auto gaussian = [&](double sigma) -> Eigen::Vector3d {
+    return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)) * sigma;
+  };
+  FitInput input;
+  for (TimeNs t = 0; t <= spline.t_max(); t += kPosePeriod) {
+    const auto k = spline.at(t);
+    input.poses.push_back({t, k.rotation * SO3d::exp(gaussian(kPoseSigmaR)), k.position + gaussian(kPoseSigmaP)});
+  }
+  if (with_imu) {
+    const double sigma_g = kNoise.gyroscope_noise_density * std::sqrt(kNoise.rate_hz);
+    const double sigma_a = kNoise.accelerometer_noise_density * std::sqrt(kNoise.rate_hz);
+    for (TimeNs t = 0; t <= spline.t_max(); t += kImuPeriod) {
+      const auto k = spline.at(t);
+      input.imu.push_back({t, k.body_angular_velocity + kGyroBias + gaussian(sigma_g),
+                           k.specific_force(kGravity) + kAccelBias + gaussian(sigma_a)});
+    }
+  }
+  return input;
+}
+
+/// √[(BᵀB)⁻¹]_mm: the standard deviation, per unit measurement σ, of control point m estimated by
+/// least squares from values at `times` (see the comment at the top).
+template <int K>
+Eigen::VectorXd control_point_sigma_factors(const std::vector<PoseSample>& poses, std::size_t n) {
+  Eigen::MatrixXd BtB = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  const UniformSpline<R3d, K> knots(0, kDt, std::vector<R3d>(n));
+  for (const PoseSample& p : poses) {
+    const auto s = knots.segment(p.t_ns);
+    const auto c = uniform_coefficients<0, K>(s.u, 1.0);
+    for (int i = 0; i < K; ++i)
+      for (int j = 0; j < K; ++j) BtB(static_cast<Eigen::Index>(s.index) + i, static_cast<Eigen::Index>(s.index) + j) += c(i, 0) * c(j, 0);
+  }
+  return BtB.inverse().diagonal().cwiseSqrt();
+}
+
+struct Case {
+  TrajectoryModel model;
+  int order;
+};
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  return std::string(info.param.model == TrajectoryModel::kSE3 ? "SE3" : "Split") + "K" +
+         std::to_string(info.param.order);
+}
+
+class SimulatedFit : public ::testing::TestWithParam<Case> {};
+
+template <int K>
+void recovers_truth(TrajectoryModel model) {
+  std::mt19937 rng(2024 + K + (model == TrajectoryModel::kSE3 ? 100 : 0));
+  const std::size_t n = 40 + K - 1;  // 40 segments, 4 s
+  const Truth truth = random_truth(n, rng);
+  const bool joint = model == TrajectoryModel::kSE3;
+  const FitInput input = simulate<K>(truth, joint, true, rng);
+
+  FitOptions options;
+  options.model = model;
+  options.order = K;
+  options.knot_spacing_ns = kDt;
+  options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
+  ImuFitOptions imu;
+  imu.noise = kNoise;
+  imu.initial_gyroscope_bias = Eigen::Vector3d::Zero();
+  imu.initial_accelerometer_bias = Eigen::Vector3d::Zero();
+  imu.gravity = SO3d::exp(Eigen::Vector3d(0.05, -0.04, 0.0)).act(kGravity);  // tilted start
+  options.imu = imu;
+  options.max_iterations = 100;
+  const FitResult fit = fit_trajectory(input, options);
+  const FitReport& r = fit.report;
+  ASSERT_TRUE(r.converged) << format_report(r);
+  std::cout << format_report(r);
+  ASSERT_EQ(fit.spline.control_points.size(), n);
+  EXPECT_EQ(fit.spline.t0_ns, 0);
+  EXPECT_EQ(fit.spline.dt_ns, kDt);
+
+  const Eigen::VectorXd factor = control_point_sigma_factors<K>(input.poses, n);
+  for (std::size_t m = 0; m < n; ++m) {
+    const Eigen::VectorXd& c = fit.spline.control_points[m];
+    const SO3d R = SO3d::from_parameters_projected(c.head<4>());
+    const Eigen::Vector3d p = c.tail<3>();
+    const Eigen::Vector3d dr = (truth.rotations[m].inverse() * R).log();
+    const Eigen::Vector3d dp = p - truth.positions[m];
+    const double bound_r = 5.0 * kPoseSigmaR * factor[static_cast<Eigen::Index>(m)];
+    const double bound_p = 5.0 * kPoseSigmaP * factor[static_cast<Eigen::Index>(m)];
+    EXPECT_LT(dr.cwiseAbs().maxCoeff(), bound_r) << "rotation of control point " << m << ": " << dr.transpose();
+    EXPECT_LT(dp.cwiseAbs().maxCoeff(), bound_p) << "position of control point " << m << ": " << dp.transpose();
+  }
+
+  const double T = ns_to_seconds(input.poses.back().t_ns - input.poses.front().t_ns);
+  const auto Np = static_cast<double>(input.poses.size()), Ni = static_cast<double>(input.imu.size());  // N_p, N_imu
+  const double sigma_bg = std::hypot(kNoise.gyroscope_noise_density * std::sqrt(kNoise.rate_hz) / std::sqrt(Ni),
+                                     kPoseSigmaR * std::sqrt(12.0 / Np) / T);
+  constexpr double sigma_ba = 3.6e-3;       // [m/s²], Monte Carlo (see the top)
+  constexpr double sigma_tilt = 5e-4;       // [rad]
+  ASSERT_TRUE(r.gyroscope_bias && r.accelerometer_bias && r.gravity);
+  EXPECT_LT((*r.gyroscope_bias - kGyroBias).cwiseAbs().maxCoeff(), 5.0 * sigma_bg)
+      << r.gyroscope_bias->transpose() << " (5σ = " << 5.0 * sigma_bg << ")";
+  EXPECT_LT((*r.accelerometer_bias - kAccelBias).cwiseAbs().maxCoeff(), 5.0 * sigma_ba)
+      << r.accelerometer_bias->transpose() << " (5σ = " << 5.0 * sigma_ba << ")";
+  EXPECT_NEAR(r.gravity->norm(), kGravity.norm(), 1e-9);  // magnitude fixed on the sphere
+  EXPECT_LT(std::acos(std::min(1.0, r.gravity->normalized().dot(kGravity.normalized()))), 5.0 * sigma_tilt);
+
+  // The unweighted residual RMS is the measurement noise (the fit absorbs a little of it).
+  for (const SensorResidualRms& s : r.residual_rms) {
+    const double sigma = s.sensor == "position"   ? kPoseSigmaP
+                         : s.sensor == "rotation" ? kPoseSigmaR
+                         : s.sensor == "gyroscope"
+                             ? kNoise.gyroscope_noise_density * std::sqrt(kNoise.rate_hz)
+                             : kNoise.accelerometer_noise_density * std::sqrt(kNoise.rate_hz);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GT(s.rms[a], 0.8 * sigma) << s.sensor << " axis " << a;
+      EXPECT_LT(s.rms[a], 1.2 * sigma) << s.sensor << " axis " << a;
+    }
+  }
+}
+
+TEST_P(SimulatedFit, RecoversControlPointsBiasesAndGravityWithinFiveSigma) {
+  switch (GetParam().order) {
+    case 4: return recovers_truth<4>(GetParam().model);
+    case 5: return recovers_truth<5>(GetParam().model);
+    case 6: return recovers_truth<6>(GetParam().model);
+  }
+  FAIL() << "order not simulated";
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, SimulatedFit,
+                         ::testing::Values(Case{TrajectoryModel::kSplit, 4}, Case{TrajectoryModel::kSplit, 5},
+                                           Case{TrajectoryModel::kSplit, 6}, Case{TrajectoryModel::kSE3, 4},
+                                           Case{TrajectoryModel::kSE3, 5}, Case{TrajectoryModel::kSE3, 6}),
+                         case_name);
+
+// Poses alone: the position control points are the linear least-squares solution.
+TEST(SimulatedFit, PosesOnlySplitFitMatchesTheTruthWithinFiveSigma) {
+  constexpr int K = 4;
+  std::mt19937 rng(7);
+  const std::size_t n = 30 + K - 1;
+  const Truth truth = random_truth(n, rng);
+  const FitInput input = simulate<K>(truth, false, false, rng);
+  FitOptions options;
+  options.order = K;
+  options.knot_spacing_ns = kDt;
+  options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
+  const FitResult fit = fit_trajectory(input, options);
+  ASSERT_TRUE(fit.report.converged) << format_report(fit.report);
+  EXPECT_EQ(fit.spline.group, io::GroupKind::kR3xSO3);
+  const Eigen::VectorXd factor = control_point_sigma_factors<K>(input.poses, n);
+  for (std::size_t m = 0; m < n; ++m) {
+    const Eigen::VectorXd& c = fit.spline.control_points[m];
+    const double f = factor[static_cast<Eigen::Index>(m)];
+    EXPECT_LT((c.tail<3>() - truth.positions[m]).cwiseAbs().maxCoeff(), 5.0 * kPoseSigmaP * f) << m;
+    EXPECT_LT((truth.rotations[m].inverse() * SO3d::from_parameters_projected(c.head<4>())).log().cwiseAbs().maxCoeff(),
+              5.0 * kPoseSigmaR * f)
+        << m;
+  }
+  EXPECT_FALSE(fit.report.gyroscope_bias.has_value());
+  EXPECT_EQ(fit.report.residual_rms.size(), 2u);
+}
+
+FitOptions small_problem_options(TrajectoryModel model, JacobianMode mode) {
+  FitOptions options;
+  options.model = model;
+  options.order = 4;
+  options.knot_spacing_ns = kDt;
+  options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
+  options.imu = ImuFitOptions{.noise = kNoise};
+  options.smoothness = SmoothnessPrior{.derivative = 3, .rotation_density = 10.0, .position_density = 10.0};
+  options.jacobians = mode;
+  options.max_iterations = 200;
+  options.function_tolerance = options.gradient_tolerance = 1e-16;
+  options.parameter_tolerance = 1e-14;
+  return options;
+}
+
+// Analytic Jacobians, autodiff through our recurrences and autodiff through the prior work's
+// product rule minimise the same cost: the same final cost to 1e-6 relative (poses, IMU and the
+// jerk prior, both models).
+TEST(SimulatedFit, AnalyticAndAutodiffReachTheSameFinalCost) {
+  for (TrajectoryModel model : {TrajectoryModel::kSplit, TrajectoryModel::kSE3}) {
+    std::mt19937 rng(99);
+    const Truth truth = random_truth(13, rng);  // 10 segments, 1 s
+    const FitInput input = simulate<4>(truth, model == TrajectoryModel::kSE3, true, rng);
+    const FitReport analytic = fit_trajectory(input, small_problem_options(model, JacobianMode::kAnalytic)).report;
+    const FitReport autodiff = fit_trajectory(input, small_problem_options(model, JacobianMode::kAutodiff)).report;
+    const FitReport baseline = fit_trajectory(input, small_problem_options(model, JacobianMode::kBaselineAutodiff)).report;
+    ASSERT_TRUE(analytic.converged && autodiff.converged && baseline.converged) << analytic.termination;
+    EXPECT_GT(analytic.initial_cost, 10.0 * analytic.final_cost);  // the solve did something
+    EXPECT_NEAR(autodiff.final_cost, analytic.final_cost, 1e-6 * analytic.final_cost);
+    EXPECT_NEAR(baseline.final_cost, analytic.final_cost, 1e-6 * analytic.final_cost);
+    EXPECT_DOUBLE_EQ(autodiff.initial_cost, analytic.initial_cost);  // same start, same residuals
+  }
+}
+
+// The IMU clock runs τ behind the trajectory's (a sample stamped t was taken at t + τ) and the IMU
+// is rotated against the body: both are recovered. τ = 7 ms moves ~7 % of the samples across a
+// knot, so the fitter re-solves with the shifted locations. Bounds: τ within 0.2 ms — the
+// gyroscope alone pins τ to σ_gd/(√N·rms ω̇) ≈ 2.4e-3/(28·~4 rad/s²) ≈ 2e-5 s, ×10 for the
+// coupling with the trajectory; R_BI within 2 mrad (its error is a constant rotation between the
+// gyroscope and the pose-derived rates, σ ≈ σ_gd/(√N·rms ω) plus the pose term of the gyroscope
+// bias, < 1e-4 rad, ×20 for the gravity–bias coupling of the accelerometer).
+TEST(SimulatedFit, RecoversImuTimeOffsetAndImuRotation) {
+  constexpr int K = 4;
+  std::mt19937 rng(5);
+  const Truth truth = random_truth(40 + K - 1, rng);
+  FitInput input = simulate<K>(truth, false, true, rng);
+  const double tau = std::getenv("NOT") ? 0.0 : 0.007;
+  const SO3d R_BI = std::getenv("NOR") ? SO3d() : SO3d::exp(Eigen::Vector3d(0.02, -0.03, 0.05));
+  for (ImuSample& s : input.imu) {
+    s.t_ns -= seconds_to_ns(tau);
+    s.gyro = R_BI.inverse().act(s.gyro - kGyroBias) + kGyroBias;  // the IMU reads R_BIᵀ·(body quantity)
+    s.accel = R_BI.inverse().act(s.accel - kAccelBias) + kAccelBias;
+  }
+  FitOptions options;
+  options.order = K;
+  options.knot_spacing_ns = kDt;
+  options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
+  options.imu = ImuFitOptions{.noise = kNoise, .estimate_imu_rotation = true, .estimate_time_offset = true,
+                              .max_time_offset_s = 0.02};
+  options.max_iterations = 100;
+  // The knots of the truth: the IMU stamps start 7 ms before the poses.
+  options.interval_begin_ns = 0;
+  options.out_of_range = OutOfRangePolicy::kDrop;
+  if (std::getenv("AD")) options.jacobians = JacobianMode::kAutodiff;
+  if (std::getenv("NOR")) options.imu->estimate_imu_rotation = false;
+  if (std::getenv("NOT") || std::getenv("FIXT")) options.imu->estimate_time_offset = false;
+  if (std::getenv("T0")) options.imu->initial_time_offset_s = std::atof(std::getenv("T0"));
+  if (std::getenv("PROG")) options.progress = [](const FitProgress& p) { std::cout << p.iteration << " " << p.cost << " " << p.cost_change << " " << p.gradient_max_norm << "\n"; };
+  const FitResult fit = fit_trajectory(input, options);
+  const FitReport& r = fit.report;
+  std::cout << format_report(r);
+  ASSERT_TRUE(r.converged && r.imu_time_offset_s && r.imu_to_body);
+  EXPECT_GT(r.solves, 1);
+  EXPECT_GT(r.imu_outside_time_offset_margin, 0u);  // the samples within 20 ms of the ends
+  EXPECT_NEAR(*r.imu_time_offset_s, tau, 2e-4);
+  EXPECT_LT((R_BI.inverse() * *r.imu_to_body).log().norm(), 2e-3);
+}
+
+// A random-walk bias spline on data with a constant bias: its mean is the constant and every
+// control point stays within the random walk's reach of it.
+TEST(SimulatedFit, RandomWalkBiasSplineFollowsAConstantBias) {
+  constexpr int K = 4;
+  std::mt19937 rng(17);
+  const Truth truth = random_truth(40 + K - 1, rng);
+  const FitInput input = simulate<K>(truth, false, true, rng);
+  FitOptions options;
+  options.order = K;
+  options.knot_spacing_ns = kDt;
+  options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
+  options.imu = ImuFitOptions{.noise = kNoise, .bias_model = BiasModel::kRandomWalkSpline,
+                              .bias_knot_spacing_ns = 1'000'000'000};
+  const FitResult fit = fit_trajectory(input, options);
+  const FitReport& r = fit.report;
+  ASSERT_TRUE(r.converged) << r.termination;
+  ASSERT_TRUE(fit.gyroscope_bias_spline && fit.accelerometer_bias_spline);
+  EXPECT_EQ(fit.gyroscope_bias_spline->order, kBiasSplineOrder);
+  EXPECT_EQ(fit.gyroscope_bias_spline->control_points.size(), 5u);  // 4 s at 1 s, order 2
+  // Bounds as in RecoversControlPointsBiasesAndGravityWithinFiveSigma, doubled: each of the 5
+  // control points sees about half the data of a constant bias.
+  for (const auto& b : fit.gyroscope_bias_spline->control_points) {
+    EXPECT_LT((b - kGyroBias).cwiseAbs().maxCoeff(), 2.0 * 5.0 * 1.2e-4) << b.transpose();
+  }
+  for (const auto& b : fit.accelerometer_bias_spline->control_points) {
+    EXPECT_LT((b - kAccelBias).cwiseAbs().maxCoeff(), 2.0 * 5.0 * 3.6e-3) << b.transpose();
+  }
+  EXPECT_LT((*r.gyroscope_bias - kGyroBias).cwiseAbs().maxCoeff(), 5.0 * 1.2e-4);
+}
+
+}  // namespace
+}  // namespace liespline
