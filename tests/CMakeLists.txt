@@ -45,3 +45,38 @@ if(TARGET liespline)
                              LIESPLINE_VERSION="${PROJECT_VERSION}")
   add_dependencies(test_cli liespline)
 endif()
+
+# Trajectory fitting (liespline::fit): simulation, bad input.
+if(TARGET liespline::fit)
+  liespline_add_test(test_fitter liespline::fit)
+  liespline_add_test(test_fitter_input liespline::fit GTest::gmock)
+endif()
+
+# Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
+liespline_add_test(test_simulation)
+if(TARGET liespline)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  function(liespline_add_cli_test name)
+    liespline_add_test(${name} liespline::io nlohmann_json::nlohmann_json ${ARGN})
+    target_compile_definitions(${name} PRIVATE LIESPLINE_CLI_PATH="$<TARGET_FILE:liespline>"
+                               LIESPLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${name} liespline)
+  endfunction()
+  liespline_add_cli_test(test_cli_simulate)
+  liespline_add_cli_test(test_cli_demo)
+endif()
+
+# examples/cmake_consumer builds against the installed package (cmake --install to a fresh prefix).
+if(TARGET liespline)
+  set(consumer_flags "")
+  if(LIESPLINE_SANITIZE)
+    set(consumer_flags "-fsanitize=${LIESPLINE_SANITIZE} -fno-omit-frame-pointer")
+  endif()
+  add_test(NAME cmake_consumer COMMAND ${CMAKE_COMMAND}
+    -DLIESPLINE_BUILD_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/cmake_consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_consumer
+    -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_FLAGS=${consumer_flags} -DLINKER_FLAGS=${consumer_flags}
+    -P ${PROJECT_SOURCE_DIR}/examples/cmake_consumer/run_consumer_test.cmake)
+  set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
+endif()

@@ -1,4 +1,8 @@
 # The `liespline` command-line tool: a small main, one source file per subcommand.
+if(NOT TARGET liespline::fit)
+  message(FATAL_ERROR "the liespline tool needs the fitter (liespline::fit): configure with LIESPLINE_BUILD_CERES=ON "
+                      "or LIESPLINE_BUILD_TOOLS=OFF")
+endif()
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(liespline
@@ -6,9 +10,16 @@ add_executable(liespline
   eval_command.cpp
   info_command.cpp
   simulate_command.cpp
+  fit_command.cpp
+  demo_command.cpp
+  measurement_files.cpp
   simulation_scenario.cpp
+  plot_script.cpp
   output_file.cpp
   sample_times.cpp)
-target_link_libraries(liespline PRIVATE liespline::io CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(liespline PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}")
+target_link_libraries(liespline PRIVATE liespline::fit liespline::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(liespline PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}"
+  LIESPLINE_SOURCE_PLOTS_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py")
 install(TARGETS liespline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `demo --plot` finds the figure script beside an installed tool: PREFIX/share/liespline/.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py DESTINATION ${CMAKE_INSTALL_DATADIR}/liespline)

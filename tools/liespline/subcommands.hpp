@@ -17,4 +17,10 @@ void add_info_command(CLI::App& app);
 /// `liespline simulate --out-dir DIR (--spline FILE | --trajectory handheld|drone) [...]`
 void add_simulate_command(CLI::App& app);
 
+/// `liespline fit --poses FILE [--imu FILE --imu-noise sensor.yaml] --out SPLINE.json [...]`
+void add_fit_command(CLI::App& app);
+
+/// `liespline demo [--plot DIR] [--json] [...]`: simulate, fit twice, report
+void add_demo_command(CLI::App& app);
+
 }  // namespace liespline::cli

@@ -2,8 +2,8 @@
 // Option values that CLI11 reads as plain numbers and liespline checks and converts: 3-vectors
 // ("--gravity 0,0,-9.81" or "--gravity 0 0 -9.81") and durations in seconds → int64 ns.
 
+#include <charconv>
 #include <cmath>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +15,13 @@
 
 namespace liespline::cli {
 
+/// The shortest text that reads back to x ("-0.1", not "-0.10000000000000001").
+inline std::string shortest(double x) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
+}
+
 /// Registers an option taking exactly three numbers, comma- or space-separated.
 inline CLI::Option* add_vector3_option(CLI::App* app, const std::string& name, std::vector<double>& value,
                                        const std::string& description) {
@@ -25,10 +32,8 @@ inline CLI::Option* add_vector3_option(CLI::App* app, const std::string& name, s
 inline Eigen::Vector3d vector3_option(const std::vector<double>& value, const std::string& name) {
   const Eigen::Vector3d v(value.at(0), value.at(1), value.at(2));
   if (!v.allFinite()) {
-    std::ostringstream msg;
-    msg.precision(17);
-    msg << name << " " << v(0) << "," << v(1) << "," << v(2) << " is invalid; every entry must be finite";
-    throw InvalidArgument(msg.str());
+    throw InvalidArgument(name + " " + shortest(v(0)) + "," + shortest(v(1)) + "," + shortest(v(2)) +
+                          " is invalid; every entry must be finite");
   }
   return v;
 }
@@ -36,10 +41,7 @@ inline Eigen::Vector3d vector3_option(const std::vector<double>& value, const st
 /// A positive duration in seconds → ns (rounded); throws InvalidArgument otherwise.
 inline TimeNs seconds_option_to_ns(double seconds, const std::string& name) {
   if (!std::isfinite(seconds) || !(seconds > 0.0) || seconds > 9e9) {
-    std::ostringstream msg;
-    msg.precision(17);
-    msg << name << " " << seconds << " s is invalid; it must be a positive finite number of seconds";
-    throw InvalidArgument(msg.str());
+    throw InvalidArgument(name + " " + shortest(seconds) + " s is invalid; it must be a positive finite number of seconds");
   }
   const TimeNs ns = seconds_to_ns(seconds);
   if (ns <= 0) throw InvalidArgument(name + " is below 1 ns");

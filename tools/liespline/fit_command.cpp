@@ -1,0 +1,337 @@
+// `liespline fit`: a continuous-time trajectory (spline JSON) from pose measurements and,
+// optionally, an IMU log, with a report of the solve and the residuals.
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "liespline/io/imu_noise.hpp"
+#include "liespline/io/text_parsing.hpp"
+#include "liespline/optimisation/trajectory_fitter.hpp"
+#include "measurement_files.hpp"
+#include "output_file.hpp"
+#include "subcommands.hpp"
+#include "usage_error.hpp"
+#include "vector_option.hpp"
+
+namespace liespline::cli {
+namespace {
+
+struct FitCommandOptions {
+  std::string poses_path;
+  std::string pose_format = "tum";
+  std::string csv_time_column = "t_ns";
+  std::string csv_time_unit = "ns";
+  std::vector<std::string> csv_columns = {"tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+  std::optional<std::string> imu_path, imu_noise_path;
+  std::vector<double> imu_noise_scale = {1.0, 1.0};
+  std::string out_path;
+  std::optional<std::string> report_json_path;
+  std::string model = "split";
+  int order = 4;
+  double knot_spacing_s = 0.1;
+  double position_sigma_m = 0.01, rotation_sigma_rad = 0.01;
+  bool estimate_biases = true, estimate_gravity = true, estimate_time_offset = false;
+  double max_time_offset_s = 0.05;
+  std::vector<double> gravity = {0.0, 0.0, -9.81};
+  std::string bias_model = "constant";
+  double bias_knot_spacing_s = 1.0;
+  std::string smoothness = "none";
+  std::vector<double> smoothness_density = {1.0, 1.0};
+  std::string loss = "none";
+  double loss_scale = 1.0;
+  std::string jacobians = "analytic";
+  int threads = 1, max_iterations = 50;
+  std::string duplicates = "error";
+  double from_s = 0.0;
+  std::optional<double> duration_s;
+  bool quiet = false;
+};
+
+PoseFormat pose_format(const std::string& name) {
+  return name == "euroc" ? PoseFormat::kEuroc : name == "csv" ? PoseFormat::kCsv : PoseFormat::kTum;
+}
+
+TrajectoryModel model(const std::string& name) {
+  return name == "se3" ? TrajectoryModel::kSE3 : name == "so3" ? TrajectoryModel::kSO3 : TrajectoryModel::kSplit;
+}
+
+JacobianMode jacobian_mode(const std::string& name) {
+  return name == "autodiff" ? JacobianMode::kAutodiff
+         : name == "baseline-autodiff" ? JacobianMode::kBaselineAutodiff
+                                       : JacobianMode::kAnalytic;
+}
+
+RobustLoss loss(const std::string& name) {
+  return name == "huber" ? RobustLoss::kHuber : name == "cauchy" ? RobustLoss::kCauchy : RobustLoss::kNone;
+}
+
+std::string seconds(TimeNs t) { return io::format_time(t, io::TimeUnit::kSeconds); }
+
+// Keeps the samples with from ≤ t ≤ to.
+template <class Sample>
+std::vector<Sample> inside(const std::vector<Sample>& samples, TimeNs from, TimeNs to) {
+  std::vector<Sample> kept;
+  for (const Sample& s : samples) {
+    if (s.t_ns >= from && s.t_ns <= to) kept.push_back(s);
+  }
+  return kept;
+}
+
+// "bias_model spline": OUT.json → OUT_gyroscope_bias.json.
+std::filesystem::path beside(const std::string& out, const std::string& suffix) {
+  std::filesystem::path path(out);
+  const std::string stem = path.extension() == ".json" ? path.stem().string() : path.filename().string();
+  return path.parent_path() / (stem + suffix);
+}
+
+void run_fit(const FitCommandOptions& o) {
+  if (o.imu_noise_path && !o.imu_path) throw_usage_error("--imu-noise needs --imu");
+  if (o.pose_format != "csv" && (o.csv_time_column != "t_ns" || o.csv_time_unit != "ns")) {
+    throw_usage_error("--csv-time-column and --csv-time-unit apply to --pose-format csv only");
+  }
+  io::ReadOptions read_options;
+  read_options.duplicates = o.duplicates == "keep-first" ? io::DuplicatePolicy::kKeepFirst : io::DuplicatePolicy::kError;
+  // Dataset files print quaternions with 4-6 decimals (TUM, EuRoC): accept their rounding.
+  read_options.quaternion_norm_tolerance = io::kRoundedQuaternionTolerance;
+
+  FitOptions options;
+  options.model = model(o.model);
+  options.order = o.order;
+  options.knot_spacing_ns = seconds_option_to_ns(o.knot_spacing_s, "--knot-spacing");
+  options.pose_noise = {o.position_sigma_m, o.rotation_sigma_rad};
+  options.duplicates = read_options.duplicates;
+  options.jacobians = jacobian_mode(o.jacobians);
+  options.loss = loss(o.loss);
+  options.loss_scale = o.loss_scale;
+  options.threads = o.threads;
+  options.max_iterations = o.max_iterations;
+  if (o.smoothness != "none") {
+    SmoothnessPrior prior;
+    prior.derivative = o.smoothness == "acceleration" ? 2 : 3;
+    prior.rotation_density = o.smoothness_density.at(0);
+    prior.position_density = o.smoothness_density.at(1);
+    options.smoothness = prior;
+  }
+
+  // Read everything before solving, so a bad file fails fast.
+  io::ReadReport pose_report, imu_report;
+  std::vector<PoseSample> all_poses =
+      read_poses(o.poses_path, pose_format(o.pose_format), {o.csv_time_column, o.csv_time_unit, o.csv_columns},
+                 read_options, pose_report);
+  std::vector<ImuSample> all_imu;
+  if (o.imu_path) {
+    all_imu = read_imu(*o.imu_path, read_options, imu_report);
+    ImuFitOptions imu;
+    imu.noise = io::read_imu_noise(*o.imu_noise_path);
+    for (int i = 0; i < 2; ++i) {
+      if (!std::isfinite(o.imu_noise_scale[i]) || !(o.imu_noise_scale[i] > 0.0)) {
+        throw InvalidArgument("--imu-noise-scale " + shortest(o.imu_noise_scale[0]) + "," +
+                              shortest(o.imu_noise_scale[1]) + " is invalid; both factors must be finite and > 0");
+      }
+    }
+    imu.noise.gyroscope_noise_density *= o.imu_noise_scale[0];
+    imu.noise.accelerometer_noise_density *= o.imu_noise_scale[1];
+    if (imu.noise.T_BS) imu.imu_to_body = SO3d::from_matrix(imu.noise.T_BS->topLeftCorner<3, 3>());
+    imu.use_accelerometer = options.model != TrajectoryModel::kSO3;
+    imu.estimate_gyroscope_bias = imu.estimate_accelerometer_bias = o.estimate_biases;
+    if (!o.estimate_biases) imu.initial_gyroscope_bias = imu.initial_accelerometer_bias = Eigen::Vector3d::Zero();
+    imu.bias_model = o.bias_model == "spline" ? BiasModel::kRandomWalkSpline : BiasModel::kConstant;
+    imu.bias_knot_spacing_ns = seconds_option_to_ns(o.bias_knot_spacing_s, "--bias-knot-spacing");
+    imu.gravity = vector3_option(o.gravity, "--gravity");
+    imu.estimate_gravity = o.estimate_gravity && imu.use_accelerometer;
+    imu.estimate_time_offset = o.estimate_time_offset;
+    imu.max_time_offset_s = o.max_time_offset_s;
+    options.imu = imu;
+  }
+
+  // The time window: [first pose + from, + duration]; IMU samples outside the poses' span are
+  // left out by the fitter (OutOfRangePolicy::kDrop) and counted in the report.
+  if (!std::isfinite(o.from_s) || o.from_s < 0.0) {
+    throw InvalidArgument("--from " + shortest(o.from_s) + " s is invalid; it must be >= 0");
+  }
+  const TimeNs first = all_poses.front().t_ns + seconds_to_ns(o.from_s);
+  const TimeNs last = o.duration_s ? first + seconds_option_to_ns(*o.duration_s, "--duration") : all_poses.back().t_ns;
+  FitInput input{inside(all_poses, first, last), {}};
+  if (input.poses.size() < 2) {
+    throw InvalidArgument(o.poses_path + ": " + std::to_string(input.poses.size()) + " poses in the window [" +
+                          seconds(first) + ", " + seconds(last) + "] s (--from/--duration); at least 2 are needed");
+  }
+  options.interval_begin_ns = input.poses.front().t_ns;
+  options.interval_end_ns = input.poses.back().t_ns;
+  if (o.imu_path) {
+    input.imu = inside(all_imu, first, last);
+    options.out_of_range = OutOfRangePolicy::kDrop;
+  }
+
+  const bool show_progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
+  if (show_progress) {
+    options.progress = [](const FitProgress& p) {
+      std::fprintf(stderr, "iteration %3d  cost %.6e  change %+.3e  |gradient| %.3e  %s  %.2f s\n", p.iteration,
+                   p.cost, p.cost_change, p.gradient_max_norm, p.step_accepted ? "accepted" : "rejected",
+                   p.elapsed_s);
+    };
+  }
+
+  const FitResult result = fit_trajectory(input, options);
+  io::write_spline_description(result.spline, o.out_path);
+  std::vector<std::filesystem::path> bias_files;
+  if (result.gyroscope_bias_spline) {
+    bias_files.push_back(beside(o.out_path, "_gyroscope_bias.json"));
+    io::write_spline_description(*result.gyroscope_bias_spline, bias_files.back());
+  }
+  if (result.accelerometer_bias_spline) {
+    bias_files.push_back(beside(o.out_path, "_accelerometer_bias.json"));
+    io::write_spline_description(*result.accelerometer_bias_spline, bias_files.back());
+  }
+
+  if (o.report_json_path) {
+    nlohmann::ordered_json j;
+    j["input"] = {{"poses", o.poses_path},
+                  {"pose_format", o.pose_format},
+                  {"poses_read", all_poses.size()},
+                  {"poses_used", input.poses.size()},
+                  {"pose_duplicates_skipped", pose_report.skipped_duplicate_lines.size()},
+                  {"max_quaternion_norm_error", pose_report.max_quaternion_norm_error},
+                  {"imu", o.imu_path ? nlohmann::ordered_json(*o.imu_path) : nlohmann::ordered_json(nullptr)},
+                  {"imu_read", all_imu.size()},
+                  {"imu_in_window", input.imu.size()},
+                  {"window_begin_ns", first},
+                  {"window_end_ns", last}};
+    j["output"] = o.out_path;
+    j["fit"] = nlohmann::ordered_json::parse(report_to_json(result.report));
+    OutputFile report(std::filesystem::path(*o.report_json_path));
+    report.stream() << j.dump(2) << "\n";
+    report.commit();
+  }
+  if (o.quiet) return;
+  std::ostringstream text;
+  text << "poses: " << o.poses_path << " (" << o.pose_format << "), " << all_poses.size() << " read, "
+       << input.poses.size() << " in [" << seconds(input.poses.front().t_ns) << ", "
+       << seconds(input.poses.back().t_ns) << "] s";
+  if (!pose_report.skipped_duplicate_lines.empty()) {
+    text << ", " << pose_report.skipped_duplicate_lines.size() << " duplicate time stamps skipped";
+  }
+  text << "\n";
+  if (o.imu_path) {
+    text << "imu: " << *o.imu_path << ", " << all_imu.size() << " read, " << input.imu.size()
+         << " in the window; noise " << *o.imu_noise_path << "\n";
+  }
+  text << "model: " << o.model << ", order " << o.order << ", knot spacing " << options.knot_spacing_ns << " ns, "
+       << o.jacobians << " Jacobians\n"
+       << format_report(result.report) << "wrote " << o.out_path << "\n";
+  for (const auto& f : bias_files) text << "wrote " << f.string() << "\n";
+  std::cout << text.str();
+  std::cout.flush();
+  if (!std::cout) throw io::FileError("writing to standard output failed; the report is incomplete");
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app) {
+  auto o = std::make_shared<FitCommandOptions>();
+  CLI::App* fit = app.add_subcommand(
+      "fit", "Fit a continuous-time trajectory (spline JSON) to poses and, optionally, IMU measurements");
+  fit->add_option("--poses", o->poses_path, "pose measurements (body in world)")->required();
+  fit->add_option("--pose-format", o->pose_format,
+                  "tum: 'timestamp tx ty tz qx qy qz qw', seconds; euroc: state_groundtruth_estimate0/data.csv (ns, "
+                  "quaternion w first); csv: named columns (--csv-columns, --csv-time-column)")
+      ->check(CLI::IsMember({"tum", "euroc", "csv"}))
+      ->capture_default_str();
+  fit->add_option("--csv-time-column", o->csv_time_column, "csv: the time column")->capture_default_str();
+  fit->add_option("--csv-time-unit", o->csv_time_unit, "csv: unit of the time column")
+      ->check(CLI::IsMember({"ns", "s"}))
+      ->capture_default_str();
+  fit->add_option("--csv-columns", o->csv_columns, "csv: the 7 columns tx,ty,tz,qx,qy,qz,qw (eval's names)")
+      ->delimiter(',')
+      ->capture_default_str();
+  CLI::Option* imu = fit->add_option("--imu", o->imu_path, "IMU measurements, EuRoC imu0/data.csv");
+  CLI::Option* noise = fit->add_option("--imu-noise", o->imu_noise_path,
+                                       "IMU noise model, EuRoC/Kalibr sensor.yaml (densities, random walks, "
+                                       "rate_hz; T_BS's rotation gives the IMU-to-body rotation)");
+  imu->needs(noise);
+  fit->add_option("--imu-noise-scale", o->imu_noise_scale,
+                  "GYRO,ACCEL: multiply the white-noise densities of --imu-noise by these factors (e.g. for the "
+                  "vibration of a flying platform, which sensor.yaml's static values leave out); random walks "
+                  "unchanged")
+      ->expected(2)
+      ->delimiter(',')
+      ->capture_default_str();
+  fit->add_option("--out", o->out_path, "the fitted spline (liespline-spline/1 JSON), written atomically")->required();
+  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE");
+  fit->add_option("--model", o->model,
+                  "split: R3xSO3 (position and rotation splines on shared knots); se3: joint SE3 spline; so3: "
+                  "orientation only (pose rotations, gyroscope)")
+      ->check(CLI::IsMember({"split", "se3", "so3"}))
+      ->capture_default_str();
+  fit->add_option("--order", o->order, "spline order K (degree K-1): 2..8 analytic, 4..6 with autodiff")
+      ->capture_default_str();
+  fit->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing in SECONDS (rounded to whole ns)")
+      ->capture_default_str();
+  fit->add_option("--position-sigma", o->position_sigma_m, "pose position noise per axis [m]")->capture_default_str();
+  fit->add_option("--rotation-sigma", o->rotation_sigma_rad, "pose rotation noise per axis [rad]")
+      ->capture_default_str();
+  fit->add_flag("--estimate-biases,!--no-estimate-biases", o->estimate_biases,
+                "estimate the gyroscope and accelerometer biases (default on; off: held at zero)");
+  fit->add_flag("--estimate-gravity,!--no-estimate-gravity", o->estimate_gravity,
+                "estimate the gravity direction, |g| fixed (default on)");
+  fit->add_flag("--estimate-time-offset", o->estimate_time_offset,
+                "estimate the IMU clock offset (trajectory time = IMU stamp + offset)");
+  fit->add_option("--max-time-offset", o->max_time_offset_s, "bound on |offset| [s]")->capture_default_str();
+  add_vector3_option(fit, "--gravity", o->gravity, "world gravity vector (start value) [m/s^2]");
+  fit->add_option("--bias-model", o->bias_model,
+                  "constant, or spline: a random-walk bias spline (knots every --bias-knot-spacing s; written to "
+                  "OUT_gyroscope_bias.json and OUT_accelerometer_bias.json)")
+      ->check(CLI::IsMember({"constant", "spline"}))
+      ->capture_default_str();
+  fit->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")->capture_default_str();
+  fit->add_option("--smoothness", o->smoothness,
+                  "prior pulling a derivative to zero: none, acceleration or jerk (keeps gaps well posed)")
+      ->check(CLI::IsMember({"none", "acceleration", "jerk"}))
+      ->capture_default_str();
+  fit->add_option("--smoothness-density", o->smoothness_density,
+                  "white-noise densities of the prior: ROTATION,POSITION (rad/s^n*sqrt(s), m/s^n*sqrt(s))")
+      ->expected(2)
+      ->delimiter(',')
+      ->capture_default_str();
+  fit->add_option("--loss", o->loss, "robust loss on the measurements: none, huber, cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))
+      ->capture_default_str();
+  fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")->capture_default_str();
+  fit->add_option("--jacobians", o->jacobians,
+                  "analytic (ours), autodiff (ceres::Jet through ours) or baseline-autodiff (Jet through the "
+                  "prior work's product rule)")
+      ->check(CLI::IsMember({"analytic", "autodiff", "baseline-autodiff"}))
+      ->capture_default_str();
+  fit->add_option("--threads", o->threads, "Ceres threads")->capture_default_str();
+  fit->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str();
+  fit->add_option("--duplicates", o->duplicates,
+                  "equal consecutive time stamps in a file: error, or keep-first (the later rows are skipped and "
+                  "counted)")
+      ->check(CLI::IsMember({"error", "keep-first"}))
+      ->capture_default_str();
+  fit->add_option("--from", o->from_s, "use measurements from this many seconds after the first pose")
+      ->capture_default_str();
+  fit->add_option("--duration", o->duration_s, "use this many seconds of measurements (default: all)");
+  fit->add_flag("--quiet", o->quiet, "no progress lines and no text report (errors are still printed)");
+  fit->footer(
+      "The spline covers the poses in the window; IMU samples outside it are left out and counted\n"
+      "('dropped ... imu'). Quaternions in the files may deviate from unit norm by up to 1e-3 (dataset\n"
+      "rounding); they are normalised. A progress line per solver iteration goes to stderr when it is a\n"
+      "terminal (not with --quiet). Report lines: 'rms SENSOR [unit]: x y z' are unweighted residual RMS\n"
+      "per axis; biases are in the IMU frame, gravity in the world frame.");
+  fit->callback([o] { run_fit(*o); });
+}
+
+}  // namespace liespline::cli
