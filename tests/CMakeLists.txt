@@ -46,10 +46,15 @@ if(TARGET liespline)
   add_dependencies(test_cli liespline)
 endif()
 
-# Trajectory fitting (liespline::fit): simulation, bad input.
+# Trajectory fitting (liespline::fit): simulation, bad input, real data.
 if(TARGET liespline::fit)
   liespline_add_test(test_fitter liespline::fit)
   liespline_add_test(test_fitter_input liespline::fit GTest::gmock)
+  liespline_add_test(test_fit_real_data liespline::fit)
+  # Sanitizer and unoptimised builds fit shorter excerpts (the test says which).
+  if(LIESPLINE_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+    target_compile_definitions(test_fit_real_data PRIVATE LIESPLINE_SHORT_FITS)
+  endif()
 endif()
 
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
@@ -63,6 +68,7 @@ if(TARGET liespline)
     add_dependencies(${name} liespline)
   endfunction()
   liespline_add_cli_test(test_cli_simulate)
+  liespline_add_cli_test(test_cli_fit)
   liespline_add_cli_test(test_cli_demo)
 endif()
 

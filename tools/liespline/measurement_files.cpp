@@ -42,7 +42,9 @@ std::vector<PoseSample> read_csv_poses(const std::string& path, const PoseCsvCol
                             io::format_double(options.quaternion_norm_tolerance));
     }
     report.max_quaternion_norm_error = std::max(report.max_quaternion_norm_error, deviation);
-    poses.push_back({series.t_ns[i], SO3d::from_parameters(q / q.norm()),
+    // The TUM and EuRoC readers' rule: within the group's tolerance from_parameters keeps the
+    // file's quaternion bit for bit, so equal values in any format give bit-identical fits.
+    poses.push_back({series.t_ns[i], SO3d::from_parameters(deviation <= SO3d::kUnitNormTolerance ? q : Eigen::Vector4d(q / q.norm())),
                      series.values.row(static_cast<Eigen::Index>(i)).head<3>().transpose()});
   }
   return poses;
