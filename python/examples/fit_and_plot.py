@@ -55,9 +55,11 @@ def main():
     imu_options = None
     if args.imu:
         imu = window(liespline.read_euroc_imu(args.data / "imu0.csv"), t_begin, t_end)
-        # The ground truth is the pose of the IMU frame: R_BI is the identity. z is up in the Vicon room.
+        # The ground truth is the pose of the IMU frame: R_BI is the identity. z is up in the Vicon room
+        # (README), so gravity is fixed: the sequence starts at rest, where a tilt of gravity and an
+        # accelerometer bias cannot be told apart and estimating both leaves the solver wandering.
         imu_options = {"noise": liespline.read_imu_noise(args.data / "imu0_sensor.yaml"),
-                       "gravity": (0.0, 0.0, -9.81)}
+                       "gravity": (0.0, 0.0, -9.81), "estimate_gravity": False}
 
     spline, report = liespline.fit_trajectory(
         poses, imu, model="split", order=args.order, knot_spacing_ns=args.knot_spacing_ms * 1_000_000,

@@ -59,6 +59,27 @@ def errors_against(truth, spline):
     return position, rotation
 
 
+def cubic_basis_matrix(spline, t_ns):
+    """Rows: the uniform cubic B-spline weights of the control points at t_ns (the R^3 part of a
+    split spline is the standard B-spline sum of its control points)."""
+    x = (np.asarray(t_ns) - spline.t_min_ns) / spline.dt_ns
+    i = np.minimum(x.astype(np.int64), spline.num_control_points - 4)
+    u = x - i
+    w = np.stack([(1 - u) ** 3, 3 * u**3 - 6 * u**2 + 4, -3 * u**3 + 3 * u**2 + 3 * u + 1, u**3], axis=1) / 6
+    B = np.zeros((len(x), spline.num_control_points))
+    for k in range(4):
+        B[np.arange(len(x)), i + k] = w[:, k]
+    return B
+
+
+def pose_only_sigma(spline, t_poses, t_eval):
+    """Posterior standard deviation per unit measurement σ of a pose-only cubic fit at t_eval: the
+    position fit is linear least squares, so σ(t) = sqrt(b(t)ᵀ (BᵀB)⁻¹ b(t)); to first order the
+    rotation's is the same."""
+    B, Be = cubic_basis_matrix(spline, t_poses), cubic_basis_matrix(spline, t_eval)
+    return np.sqrt(np.einsum("ij,jk,ik->i", Be, np.linalg.inv(B.T @ B), Be))
+
+
 def test_pose_fit_recovers_the_trajectory(truth):
     poses = simulated_poses(truth, np.random.default_rng(1))
     calls = []
@@ -66,8 +87,17 @@ def test_pose_fit_recovers_the_trajectory(truth):
                                               rotation_sigma_rad=1e-3, progress=calls.append)
     assert type(spline) is liespline.SplitSpline
     assert (spline.order, spline.dt_ns, spline.interval) == (4, DT_NS, truth.interval)
-    position, rotation = errors_against(truth, spline)
-    assert position < 1.5e-3 and rotation < 1.5e-3, (position, rotation)
+    # Bound, pointwise: the error is Gaussian with σ(t) = σ_meas·pose_only_sigma (largest at the ends,
+    # where the end control points have the fewest poses: 0.8 mm here against 0.33 mm on average).
+    # Per axis 5σ(t) (p = 5.7e-7 per value, < 1e-3 over the 1500 values), for the 3-dof rotation
+    # angle 6σ(t) (P(χ₃ > 6) < 1e-7).
+    t = np.linspace(truth.t_min_ns, truth.t_max_ns, 500).astype(np.int64)
+    a, b = truth.evaluate(t), spline.evaluate(t)
+    sigma = pose_only_sigma(truth, poses["t_ns"], t)
+    position = np.abs(a["translation"] - b["translation"])
+    rotation = (Rotation.from_quat(a["quaternion"]).inv() * Rotation.from_quat(b["quaternion"])).magnitude()
+    assert (position < 5 * 1e-3 * sigma[:, None]).all(), (position / (1e-3 * sigma[:, None])).max()
+    assert (rotation < 6 * 1e-3 * sigma).all(), (rotation / (1e-3 * sigma)).max()
     assert report["converged"] and report["final_cost"] < report["initial_cost"]
     assert report["num_control_points"] == spline.num_control_points == truth.num_control_points
     rms = {entry["sensor"]: entry for entry in report["residual_rms"]}
@@ -120,7 +150,8 @@ def test_bias_splines_are_returned_as_rn_splines(truth):
         imu_options={"noise": NOISE, "use_accelerometer": False, "bias_model": "random_walk_spline",
                      "bias_knot_spacing_ns": 500_000_000})
     bias = report["gyroscope_bias_spline"]
-    assert type(bias) is liespline.RnSpline and (bias.dim, bias.order, bias.dt_ns) == (3, 3, 500_000_000)
+    # A linear bias spline (trajectory_fitter.hpp: kBiasSplineOrder = 2).
+    assert type(bias) is liespline.RnSpline and (bias.dim, bias.order, bias.dt_ns) == (3, 2, 500_000_000)
     assert report["accelerometer_bias_spline"] is None
     assert np.abs(bias.evaluate(bias.t_min_ns)["value"]).max() < 5e-3
 
