@@ -22,7 +22,6 @@ namespace {
 
 using test::quoted;
 using test::read_text;
-using test::split;
 using test::ToolRun;
 namespace fs = std::filesystem;
 

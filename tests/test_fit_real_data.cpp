@@ -91,6 +91,20 @@ ImuFitOptions euroc_imu(const fs::path& dir) {
   return imu;
 }
 
+// Every fit here: split R^3 × SO(3) of the given order and knot spacing over [begin, end],
+// measurements outside it dropped (the files extend beyond the window).
+FitOptions window_fit_options(int order, TimeNs knot_spacing_ns, TimeNs begin, TimeNs end, PoseNoise pose_noise) {
+  FitOptions options;
+  options.model = TrajectoryModel::kSplit;
+  options.order = order;
+  options.knot_spacing_ns = knot_spacing_ns;
+  options.interval_begin_ns = begin;
+  options.interval_end_ns = end;
+  options.out_of_range = OutOfRangePolicy::kDrop;
+  options.pose_noise = pose_noise;
+  return options;
+}
+
 // sensor.yaml's white-noise densities are static values; in flight the residuals are dominated by
 // the multicopter's vibration. euroc-v1_01_easy/README.md measured them: gyroscope against
 // differentiated ground truth up to 0.041 rad/s RMS (y axis), accelerometer about 1 m/s² RMS. The
@@ -125,14 +139,7 @@ TEST(RealDataFit, EurocV102BiasesMatchTheGroundTruth) {
   FitInput input;
   for (const auto& s : gt.samples) input.poses.push_back(s.pose());
   input.imu = imu.samples;
-  FitOptions options;
-  options.model = TrajectoryModel::kSplit;
-  options.order = 5;
-  options.knot_spacing_ns = 50'000'000;
-  options.interval_begin_ns = begin;
-  options.interval_end_ns = end;
-  options.out_of_range = OutOfRangePolicy::kDrop;
-  options.pose_noise = {0.001, 0.001};
+  FitOptions options = window_fit_options(5, 50'000'000, begin, end, {0.001, 0.001});  // 1 mm / 1 mrad
   options.imu = euroc_imu(dir);
   const FitResult fit = fit_and_print("EuRoC V1_02 poses + IMU", input, options);
   const FitReport& r = fit.report;
@@ -182,13 +189,7 @@ TEST(RealDataFit, EurocV101PosesAndImuWithTimeOffset) {
   const TimeNs begin = gt.samples.front().t_ns + 10 * kSecond;  // the start of the flight
   const TimeNs end = begin + (kShort ? 6 : 30) * kSecond;
   FitInput input{gt.samples, imu.samples};
-  FitOptions options;
-  options.order = 5;
-  options.knot_spacing_ns = 50'000'000;
-  options.interval_begin_ns = begin;
-  options.interval_end_ns = end;
-  options.out_of_range = OutOfRangePolicy::kDrop;
-  options.pose_noise = {0.001, 0.001};
+  FitOptions options = window_fit_options(5, 50'000'000, begin, end, {0.001, 0.001});  // 1 mm / 1 mrad
   options.imu = euroc_imu_in_flight(dir);
   options.imu->estimate_time_offset = true;
   options.imu->max_time_offset_s = 0.02;
@@ -266,13 +267,7 @@ TEST(RealDataFit, BroadTrial21MocapAndImuWithRestPhaseAndDropout) {
   std::cout << "rest phase: gyro mean " << rest_mean.transpose() << ", sigma " << gyro_sigma.transpose()
             << "; accel sigma " << acc_sigma.transpose() << "\n";
 
-  FitOptions options;
-  options.order = 4;
-  options.knot_spacing_ns = 25'000'000;
-  options.interval_begin_ns = begin;
-  options.interval_end_ns = end;
-  options.out_of_range = OutOfRangePolicy::kDrop;
-  options.pose_noise = {0.001, 0.002};
+  FitOptions options = window_fit_options(4, 25'000'000, begin, end, {0.001, 0.002});
   ImuFitOptions imu_options;
   imu_options.noise = {gyro_sigma.maxCoeff() / std::sqrt(rate), 1e-4, acc_sigma.maxCoeff() / std::sqrt(rate), 1e-3,
                        rate, std::nullopt};
@@ -370,13 +365,7 @@ TEST(RealDataFit, TumFr2DeskDuplicateIsNamedAndGapsAreBridged) {
   const TimeNs gap_begin = 1'311'868'195'608'000'000;
   const TimeNs begin = kShort ? gap_begin - 3 * kSecond : read.samples.front().t_ns;
   const TimeNs end = kShort ? gap_begin + 15 * kSecond : read.samples.back().t_ns;
-  FitOptions options;
-  options.order = 4;
-  options.knot_spacing_ns = 100'000'000;
-  options.interval_begin_ns = begin;
-  options.interval_end_ns = end;
-  options.out_of_range = OutOfRangePolicy::kDrop;
-  options.pose_noise = {0.001, 0.002};
+  FitOptions options = window_fit_options(4, 100'000'000, begin, end, {0.001, 0.002});
   // Without the prior the knots inside the gaps have no data: named as too few measurements.
   EXPECT_THROW(fit_trajectory({read.samples, {}}, options), InvalidArgument);
   options.smoothness = SmoothnessPrior{.derivative = 3, .rotation_density = 1.0, .position_density = 1.0};
