@@ -162,13 +162,15 @@ TYPED_TEST(SplineJacobianTest, OutsideSupportHasNoInfluence) {
   }
 }
 
-// Automatic differentiation: ceres::Jet through the same templated evaluate_segment, with each
-// control point perturbed as X_m·Exp(δ_m) and the value through its right error.
+// Automatic differentiation: ceres::Jet through the same templated evaluate_segment, with
+// control point m perturbed as X_m·Exp(δ_m) and the value through its right error. One control
+// point per pass: the Jet then has DoF parts instead of K·DoF, which keeps this file's compile
+// time and memory small (each Jet operation is unrolled over its parts).
 TYPED_TEST(SplineJacobianTest, ControlPointJacobiansMatchJetAutodiff) {
   using G = typename TypeParam::G;
   constexpr int K = TypeParam::K;
   constexpr int kDoF = G::DoF;
-  using Jet = ceres::Jet<double, K * kDoF>;
+  using Jet = ceres::Jet<double, kDoF>;
   using GJ = decltype(G::identity().template cast<Jet>());
   std::mt19937 rng(500 + K);
   for (Spacing spacing : {Spacing::kNearIdentity, Spacing::kModerate, Spacing::kLarge}) {
@@ -176,31 +178,29 @@ TYPED_TEST(SplineJacobianTest, ControlPointJacobiansMatchJetAutodiff) {
     for (double u : {0.0, 0.37, 1.0 - 1e-9}) {
       const double inv_dt = 1.7;
       const auto jac = segment_jacobians<kAllJacobians, K>(X.data(), u, inv_dt);
-      std::array<GJ, K> XJ;
       for (int m = 0; m < K; ++m) {
+        std::array<GJ, K> XJ;
+        for (int c = 0; c < K; ++c) XJ[c] = X[c].template cast<Jet>();
         typename GJ::Tangent delta;
-        for (int i = 0; i < kDoF; ++i) delta[i] = Jet(0.0, m * kDoF + i);
-        XJ[m] = X[m].template cast<Jet>() * GJ::exp(delta);
-      }
-      const auto s = evaluate_segment<kJerk, K>(XJ.data(), Jet(u), Jet(inv_dt));
-      const auto value_error = (jac.sample.value.template cast<Jet>().inverse() * s.value).log();
-      const auto derivative = [&](const auto& v, int m) {
-        Eigen::Matrix<double, kDoF, kDoF> D;
-        for (int r = 0; r < kDoF; ++r) D.row(r) = v[r].v.template segment<kDoF>(m * kDoF).transpose();
-        return D;
-      };
-      for (int m = 0; m < K; ++m) {
-        EXPECT_TRUE(matrices_near(jac.value[m], derivative(value_error, m), 1e-9, 1e-9)) << "value " << m;
-        EXPECT_TRUE(matrices_near(jac.velocity[m], derivative(s.body_velocity, m), 1e-9, 1e-9)) << "velocity " << m;
-        EXPECT_TRUE(matrices_near(jac.acceleration[m], derivative(s.body_acceleration, m), 1e-9, 1e-9))
+        for (int i = 0; i < kDoF; ++i) delta[i] = Jet(0.0, i);
+        XJ[m] = XJ[m] * GJ::exp(delta);
+        const auto s = evaluate_segment<kJerk, K>(XJ.data(), Jet(u), Jet(inv_dt));
+        const auto value_error = (jac.sample.value.template cast<Jet>().inverse() * s.value).log();
+        const auto derivative = [&](const auto& v) {
+          Eigen::Matrix<double, kDoF, kDoF> D;
+          for (int r = 0; r < kDoF; ++r) D.row(r) = v[r].v.transpose();
+          return D;
+        };
+        EXPECT_TRUE(matrices_near(jac.value[m], derivative(value_error), 1e-9, 1e-9)) << "value " << m;
+        EXPECT_TRUE(matrices_near(jac.velocity[m], derivative(s.body_velocity), 1e-9, 1e-9)) << "velocity " << m;
+        EXPECT_TRUE(matrices_near(jac.acceleration[m], derivative(s.body_acceleration), 1e-9, 1e-9))
             << "acceleration " << m;
-        EXPECT_TRUE(matrices_near(jac.jerk[m], derivative(s.body_jerk, m), 1e-9, 1e-9)) << "jerk " << m;
+        EXPECT_TRUE(matrices_near(jac.jerk[m], derivative(s.body_jerk), 1e-9, 1e-9)) << "jerk " << m;
       }
     }
   }
 }
 
-// A narrower request returns the same blocks as the full one.
 TYPED_TEST(SplineJacobianTest, PartialRequestsAgreeWithFullRequest) {
   using G = typename TypeParam::G;
   constexpr int K = TypeParam::K;
