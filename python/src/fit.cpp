@@ -210,6 +210,9 @@ py::object optional_spline(const std::optional<io::SplineDescription>& d) {
   return d ? wrap_spline(make_spline(*d, Origin::kFile)) : py::object(py::none());
 }
 
+// The docstring names the compiled order ranges (trajectory_fitter.hpp).
+static_assert(kMinFitOrder == 3 && kMaxFitOrder == 7 && kMinAutodiffFitOrder == 4 && kMaxAutodiffFitOrder == 6,
+              "update the order ranges in kFitDoc");
 constexpr const char* kFitDoc = R"(fit_trajectory(poses=None, imu=None, *, model='split', order=4, ...) -> (Spline, dict)
 
 Fits a uniform B-spline trajectory to pose and IMU measurements with Ceres (the C++ fitter of
@@ -224,7 +227,7 @@ read_euroc_imu return exactly these dicts (extra keys are ignored).
 
 Options (defaults from the C++ FitOptions):
   model            'split' (R^3 x SO(3)), 'se3' (joint SE(3)) or 'so3' (orientation only)
-  order            spline order K, 2..8 (2..8 analytic; 4..6 with jacobians='autodiff')
+  order            spline order K: 3..7 analytic, 4..6 with jacobians='autodiff'
   knot_spacing_ns  knot spacing dt in int ns
   interval_begin_ns, interval_end_ns   the spline's interval (default: the measurements')
   out_of_range     'throw' (OutOfRangeError naming the list and index) or 'drop' (counted)

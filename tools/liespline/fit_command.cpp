@@ -275,7 +275,10 @@ void add_fit_command(CLI::App& app) {
                   "orientation only (pose rotations, gyroscope)")
       ->check(CLI::IsMember({"split", "se3", "so3"}))
       ->capture_default_str();
-  fit->add_option("--order", o->order, "spline order K (degree K-1): 2..8 analytic, 4..6 with autodiff")
+  fit->add_option("--order", o->order,
+                  "spline order K (degree K-1): " + std::to_string(kMinFitOrder) + ".." + std::to_string(kMaxFitOrder) +
+                      " analytic, " + std::to_string(kMinAutodiffFitOrder) + ".." +
+                      std::to_string(kMaxAutodiffFitOrder) + " with autodiff")
       ->capture_default_str();
   fit->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing in SECONDS (rounded to whole ns)")
       ->capture_default_str();
