@@ -12,6 +12,7 @@
 
 #include "liespline/io/spline_io.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
+#include "test_support/exception_message.hpp"
 
 namespace liespline {
 namespace {
@@ -21,19 +22,7 @@ using ::testing::HasSubstr;
 
 constexpr TimeNs kMs = 1'000'000;
 
-template <class Exception, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Exception& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception thrown";
-  return {};
-}
+using test::message_of;
 
 /// Poses every 10 ms for 1 s along a slow screw motion; IMU samples every 5 ms.
 FitInput clean_input(bool with_imu = false) {

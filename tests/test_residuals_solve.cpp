@@ -16,6 +16,7 @@
 #include "liespline/optimisation/residuals/spline_residuals.hpp"
 #include "liespline/optimisation/sqrt_information.hpp"
 #include "liespline/spline/uniform_spline.hpp"
+#include "test_support/exception_message.hpp"
 #include "test_support/manifold_fd.hpp"
 
 namespace liespline {
@@ -23,16 +24,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <class Exception, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const Exception& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no exception thrown";
-  return {};
-}
+using test::message_of;
 
 // Recovers a perturbed SO(3) spline from noise-free value and velocity residuals (math.md §5.1
 // at small scale), once with the analytic cost functions and once with their autodiff twins.
