@@ -12,6 +12,10 @@ option(LIESPLINE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LIESPLINE_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(LIESPLINE_BUILD_TOOLS "Build the liespline command-line tool" ON)
 option(LIESPLINE_NATIVE "Compile with -march=native (benchmarks)" OFF)
+# [[gnu::flatten]] on the hot segment entry points (core/inline.hpp): on for users and benchmarks;
+# the test suite's Release build turns it off (it only changes inlining, and costs the
+# template-heavy test files two to three times their compile time).
+option(LIESPLINE_FLATTEN "Flatten the hot segment evaluations in optimised builds" ON)
 set(LIESPLINE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undefined")
 
 include(GNUInstallDirs)
@@ -22,6 +26,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 if(LIESPLINE_SANITIZE)
   add_compile_options(-fsanitize=${LIESPLINE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${LIESPLINE_SANITIZE})
+endif()
+if(NOT LIESPLINE_FLATTEN)
+  add_compile_definitions(LIESPLINE_NO_FLATTEN)
 endif()
 if(LIESPLINE_NATIVE)
   add_compile_options(-march=native)

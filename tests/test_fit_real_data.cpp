@@ -227,6 +227,12 @@ TEST(RealDataFit, EurocV101PosesAndImuWithTimeOffset) {
 // below 5 % of the RMS rotation rate in the window (the README's own check of the mocap rates
 // against the gyroscope leaves "a few percent").
 TEST(RealDataFit, BroadTrial21MocapAndImuWithRestPhaseAndDropout) {
+#ifdef __SANITIZE_ADDRESS__
+  // Its two fits (window and rest phase) take over six minutes under ASan at -O0 (2 s in Release),
+  // more than the rest of the sanitizer suite; the fitter's code paths are the same as those of the
+  // EuRoC fits here and of test_fitter, which do run under the sanitizers.
+  GTEST_SKIP() << "BROAD fits run in the Release suite only (over 6 min under AddressSanitizer)";
+#endif
   SKIP_WITHOUT_DATA(dir);
   const fs::path file = dir / "broad/21_undisturbed_fast_combined_30-100s.csv";
   const auto imu = io::read_csv_columns(

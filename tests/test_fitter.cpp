@@ -275,7 +275,7 @@ FitOptions small_problem_options(TrajectoryModel model, JacobianMode mode) {
 TEST(SimulatedFit, AnalyticAndAutodiffReachTheSameFinalCost) {
   for (TrajectoryModel model : {TrajectoryModel::kSplit, TrajectoryModel::kSE3}) {
     std::mt19937 rng(99);
-    const Truth truth = random_truth(13, rng);  // 10 segments, 1 s
+    const Truth truth = random_truth(9, rng);  // 6 segments, 0.6 s: the comparison needs no more
     const FitInput input = simulate<4>(truth, model == TrajectoryModel::kSE3, true, rng);
     const FitReport analytic = fit_trajectory(input, small_problem_options(model, JacobianMode::kAnalytic)).report;
     const FitReport autodiff = fit_trajectory(input, small_problem_options(model, JacobianMode::kAutodiff)).report;
@@ -300,8 +300,8 @@ TEST(SimulatedFit, RecoversImuTimeOffsetAndImuRotation) {
   std::mt19937 rng(5);
   const Truth truth = random_truth(40 + K - 1, rng);
   FitInput input = simulate<K>(truth, false, true, rng);
-  const double tau = std::getenv("NOT") ? 0.0 : 0.007;
-  const SO3d R_BI = std::getenv("NOR") ? SO3d() : SO3d::exp(Eigen::Vector3d(0.02, -0.03, 0.05));
+  const double tau = 0.007;
+  const SO3d R_BI = SO3d::exp(Eigen::Vector3d(0.02, -0.03, 0.05));
   for (ImuSample& s : input.imu) {
     s.t_ns -= seconds_to_ns(tau);
     s.gyro = R_BI.inverse().act(s.gyro - kGyroBias) + kGyroBias;  // the IMU reads R_BIᵀ·(body quantity)
@@ -317,11 +317,6 @@ TEST(SimulatedFit, RecoversImuTimeOffsetAndImuRotation) {
   // The knots of the truth: the IMU stamps start 7 ms before the poses.
   options.interval_begin_ns = 0;
   options.out_of_range = OutOfRangePolicy::kDrop;
-  if (std::getenv("AD")) options.jacobians = JacobianMode::kAutodiff;
-  if (std::getenv("NOR")) options.imu->estimate_imu_rotation = false;
-  if (std::getenv("NOT") || std::getenv("FIXT")) options.imu->estimate_time_offset = false;
-  if (std::getenv("T0")) options.imu->initial_time_offset_s = std::atof(std::getenv("T0"));
-  if (std::getenv("PROG")) options.progress = [](const FitProgress& p) { std::cout << p.iteration << " " << p.cost << " " << p.cost_change << " " << p.gradient_max_norm << "\n"; };
   const FitResult fit = fit_trajectory(input, options);
   const FitReport& r = fit.report;
   std::cout << format_report(r);

@@ -9,7 +9,10 @@
 
 #include <type_traits>
 
-#if (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+// LIESPLINE_NO_FLATTEN turns it off in optimised builds too (the test suite's Release build:
+// flattening every instantiation of a test file costs more compile time than the tests take).
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(LIESPLINE_NO_FLATTEN)
 #define LIESPLINE_FLATTEN [[gnu::flatten]]
 #else
 #define LIESPLINE_FLATTEN
