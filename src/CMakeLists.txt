@@ -3,7 +3,7 @@
 # ---- io: spline files (JSON), TUM/EuRoC/named-column CSV and sensor.yaml; nlohmann_json stays private ----
 find_package(nlohmann_json 3.10 REQUIRED)
 add_library(liespline_io STATIC io/spline_description.cpp
-  io/text_parsing.cpp io/timed_rows.cpp io/tum.cpp io/euroc.cpp io/csv_columns.cpp io/imu_noise.cpp)
+  io/text_parsing.cpp io/timed_rows.cpp io/tum.cpp io/euroc.cpp io/csv_columns.cpp io/csv_poses.cpp io/imu_noise.cpp)
 add_library(liespline::io ALIAS liespline_io)
 set_target_properties(liespline_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(liespline_io PUBLIC liespline::core PRIVATE nlohmann_json::nlohmann_json)

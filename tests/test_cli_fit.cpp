@@ -283,12 +283,15 @@ TEST_F(Fit, BadInputFilesNameFileLineAndColumn) {
   expect_rejected("--pose-format euroc --poses " +
                       quoted(file("imu_as_gt.csv", "#timestamp,wx,wy,wz,ax,ay,az\n1000,0,0,0,0,0,9.8\n")),
                   1, {"imu_as_gt.csv:1:"});
-  // Named-column CSV: a missing column, a non-unit quaternion (named by its time).
+  // Named-column CSV: a missing column, a non-unit quaternion (named by its line and column).
   expect_rejected("--pose-format csv --poses " + quoted(file("cols.csv", "t_ns,tx,ty,tz,qx,qy,qz\n1,0,0,0,0,0,0\n")), 1,
                   {"cols.csv:1:", "qw"});
   expect_rejected("--pose-format csv --poses " +
                       quoted(file("q.csv", "t_ns,tx,ty,tz,qx,qy,qz,qw\n1000,0,0,0,0,0,0,1\n2000,0,0,0,0,0,0,2\n")),
-                  1, {"q.csv: pose at t = 2000 ns (data row 2)", "has norm 2"});
+                  1, {"q.csv:3:", "has norm 2"});
+  expect_rejected("--pose-format csv --csv-columns tx,ty,tz,qx,qy,qz --poses " +
+                      quoted(file("six.csv", "t_ns,tx,ty,tz,qx,qy,qz,qw\n1000,0,0,0,0,0,0,1\n")),
+                  1, {"needs 7 value columns", "got 6"});
   // The IMU and its noise model.
   const std::string poses = tum("poses.txt", many);
   const fs::path yaml = file("imu.yaml", "rate_hz: 200\ngyroscope_noise_density: 1e-4\ngyroscope_random_walk: 1e-5\n"
@@ -336,6 +339,8 @@ TEST_F(Fit, BadOptions) {
   expect_rejected("--imu x.csv", 2, "--imu-noise");
   expect_rejected("--imu-noise x.yaml", 2, "--imu");
   expect_rejected("--csv-time-unit s", 2, "--pose-format csv");
+  expect_rejected("--csv-columns x,y,z,a,b,c,d", 2, "--pose-format csv");
+  expect_rejected("--pose-format csv --csv-time-unit ms", 2, "ms");
   expect_rejected("--order 12", 1, "spline order 12 is not supported");
   expect_rejected("--order 8 --jacobians autodiff", 1, "supported orders are [4, 6]");
   expect_rejected("--knot-spacing 0", 1, "--knot-spacing 0 s is invalid");

@@ -1,4 +1,4 @@
-// Readers and writers of TUM, EuRoC (ground truth, IMU), named-column CSV and sensor.yaml:
+// Readers and writers of TUM, EuRoC (ground truth, IMU), named-column CSV (values and poses) and sensor.yaml:
 // exact round trips, and every rejected input raising TextFormatError at file:line:column with
 // the offending text and what was expected. The shared real datasets are in test_readers_data.cpp.
 
@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "liespline/io/csv_columns.hpp"
+#include "liespline/io/csv_poses.hpp"
 #include "liespline/io/euroc.hpp"
 #include "liespline/io/imu_noise.hpp"
 #include "liespline/io/text_parsing.hpp"
@@ -439,6 +440,68 @@ TEST(CsvColumns, NonFiniteValuesFollowThePolicy) {
   EXPECT_TRUE(std::isinf(kept.values(2, 1)));
 }
 
+io::ReadResult<io::PoseSample> csv_poses(const std::string& text, const io::PoseCsvColumns& columns = {},
+                                         const io::ReadOptions& options = {}) {
+  std::istringstream in(text);
+  return io::read_csv_poses(in, "poses.csv", columns, options);
+}
+
+TEST(CsvPoses, NamedColumnsInAnyOrderGiveTheSamePosesAsTumBitForBit) {
+  std::mt19937 rng(5);
+  std::vector<io::PoseSample> poses = random_poses(rng, 50);
+  // Quaternions a little off unit, as printed files have them: both readers keep them as written.
+  for (io::PoseSample& p : poses) p.rotation = SO3d::from_parameters(p.rotation.parameters() * (1.0 + 4e-7));
+  std::ostringstream tum_text;
+  io::write_tum_trajectory(tum_text, poses);
+  // Columns permuted, with units, an unselected label and the time in seconds.
+  std::string csv = "#w,t [s],label,px [m],py [m],pz [m],x,y,z\n";
+  for (const io::PoseSample& p : poses) {
+    const Eigen::Vector4d q = p.rotation.parameters();
+    csv += io::format_double(q(3)) + "," + io::format_time(p.t_ns, io::TimeUnit::kSeconds) + ",any," +
+           io::format_double(p.position.x()) + "," + io::format_double(p.position.y()) + "," +
+           io::format_double(p.position.z()) + "," + io::format_double(q(0)) + "," + io::format_double(q(1)) + "," +
+           io::format_double(q(2)) + "\n";
+  }
+  const io::PoseCsvColumns columns{"t", io::TimeUnit::kSeconds, {"px", "py", "pz", "x", "y", "z", "w"}};
+  const auto from_csv = csv_poses(csv, columns);
+  const auto from_tum = tum(tum_text.str());
+  ASSERT_EQ(from_csv.samples.size(), poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    EXPECT_EQ(from_csv.samples[i].t_ns, poses[i].t_ns);
+    EXPECT_EQ(from_csv.samples[i].position, poses[i].position);
+    expect_same(from_csv.samples[i].rotation, poses[i].rotation);
+    expect_same(from_csv.samples[i].rotation, from_tum.samples[i].rotation);
+  }
+  EXPECT_EQ(from_csv.report.max_quaternion_norm_error, from_tum.report.max_quaternion_norm_error);
+  EXPECT_GT(from_csv.report.max_quaternion_norm_error, 0.0);
+  // The defaults are the columns `liespline eval` writes.
+  const auto defaults = csv_poses("t_ns,tx,ty,tz,qx,qy,qz,qw\n7,1,2,3,0,0,1,0\n");
+  ASSERT_EQ(defaults.samples.size(), 1u);
+  EXPECT_EQ(defaults.samples[0].t_ns, 7);
+  EXPECT_EQ(defaults.samples[0].position, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(defaults.samples[0].rotation.parameters(), Eigen::Vector4d(0, 0, 1, 0));
+}
+
+TEST(CsvPoses, BadQuaternionsNonFiniteValuesAndColumnListsAreNamed) {
+  const std::string header = "t_ns,tx,ty,tz,qx,qy,qz,qw\n";
+  const std::string good = "1000,0,0,0,0,0,0,1\n";
+  const std::string far = "2000,0,0,0,0.6,0,0,0.8001";
+  expect_text_error([&] { csv_poses(header + good + far + "\n"); }, 3, column_of(far, "0.6"),
+                    {"has norm 1.00008", "expected |norm - 1| <= 9.9999999999999995e-07"});
+  const auto loose = csv_poses(header + good + far + "\n", {}, {.quaternion_norm_tolerance = io::kRoundedQuaternionTolerance});
+  EXPECT_NEAR(loose.samples[1].rotation.parameters().norm(), 1.0, 1e-15);
+  const std::string nan_row = "3000,0,nan,0,0,0,0,1\n";
+  expect_text_error([&] { csv_poses(header + good + nan_row); }, 3, 8, {"column 'ty'", "'nan' is not finite"});
+  const auto skipped = csv_poses(header + good + nan_row, {}, {.non_finite = io::NonFinitePolicy::kSkipRow});
+  EXPECT_EQ(skipped.samples.size(), 1u);
+  EXPECT_EQ(skipped.report.skipped_non_finite_lines, std::vector<std::size_t>{3});
+  EXPECT_THROW(csv_poses(header + good, {}, {.non_finite = io::NonFinitePolicy::kKeep}), InvalidArgument);
+  EXPECT_THROW(csv_poses(header + good, {"t_ns", io::TimeUnit::kNanoseconds, {"tx", "ty", "tz", "qx", "qy", "qz"}}),
+               InvalidArgument);
+  expect_text_error([&] { csv_poses("t_ns,tx,ty,tz,qx,qy,qz\n" + good); }, 1, 1, {"no column named 'qw'"});
+  expect_text_error([&] { csv_poses(header + "2000,0,0,0,0,0,0,1\n" + good); }, 3, 1, {"is before", "line 2"});
+}
+
 // ---- sensor.yaml ----
 
 const char* const kSensorYaml = R"(%YAML:1.0
@@ -563,8 +626,17 @@ TEST(Readers, RandomlyCorruptedInputsOnlyRaiseFormatErrors) {
         std::istringstream in(text);
         io::read_csv_columns(in, "x.csv", {"timestamp [ns]", io::TimeUnit::kNanoseconds, {"w_RS_S_x", "a_RS_S_z"}});
       },
+      [](const std::string& text) { csv_poses(text); },
   };
-  const std::vector<std::string> inputs = {tum_text.str(), imu_text.str(), imu_text.str(), kSensorYaml, imu_text.str()};
+  std::ostringstream pose_csv;
+  pose_csv << "t_ns,tx,ty,tz,qx,qy,qz,qw\n";
+  for (const io::PoseSample& p : poses) {
+    pose_csv << p.t_ns << ',' << io::format_double(p.position.x()) << ",0,0," << io::format_double(p.rotation.parameters()(0))
+             << ',' << io::format_double(p.rotation.parameters()(1)) << ',' << io::format_double(p.rotation.parameters()(2))
+             << ',' << io::format_double(p.rotation.parameters()(3)) << '\n';
+  }
+  const std::vector<std::string> inputs = {tum_text.str(), imu_text.str(), imu_text.str(), kSensorYaml, imu_text.str(),
+                                           pose_csv.str()};
   std::size_t accepted = 0, rejected = 0;
   for (std::size_t r = 0; r < readers.size(); ++r) {
     for (int trial = 0; trial < 400; ++trial) {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "timed_rows.hpp"
+#include "named_columns.hpp"
 
 namespace liespline::io {
 namespace {
@@ -43,52 +43,66 @@ std::size_t column_index(const TextLineReader& reader, const std::vector<std::st
 
 }  // namespace
 
+namespace detail {
+
+NamedColumns read_named_header(TextLineReader& reader, const std::string& time_column, TimeUnit time_unit,
+                               std::span<const std::string> value_columns) {
+  if (!reader.next_line()) reader.fail_at_end("empty file; expected a header line of column names");
+  NamedColumns columns;
+  for (const TextField& field : reader.fields()) columns.header.emplace_back(field.text);
+  columns.header_line = reader.line_number();
+  columns.time_index = column_index(reader, columns.header, time_column);
+  columns.time_unit = time_unit;
+  for (const std::string& name : value_columns) columns.value_indices.push_back(column_index(reader, columns.header, name));
+  columns.layout = "the columns named in the header on line " + std::to_string(columns.header_line);
+  reader.next_data_line();
+  return columns;
+}
+
+bool read_named_values(const TextLineReader& reader, const NamedColumns& columns, const ReadOptions& options,
+                       ReadReport& report, std::span<double> values) {
+  bool finite = true;
+  for (std::size_t k = 0; k < columns.value_indices.size(); ++k) {
+    const TextField& field = reader.fields()[columns.value_indices[k]];
+    const Parsed<double> number = parse_number_text(field.text);
+    if (!number.ok()) reader.fail(field, "column '" + columns.value_name(k) + "': " + number.error);
+    if (!std::isfinite(number.value) && options.non_finite == NonFinitePolicy::kError) {
+      reader.fail(field, "column '" + columns.value_name(k) + "': " + quoted_excerpt(field.text) +
+                             " is not finite; expected a finite number (NonFinitePolicy::kKeep or kSkipRow "
+                             "accept such rows and report them)");
+    }
+    finite = finite && std::isfinite(number.value);
+    values[k] = number.value;
+  }
+  if (finite) return true;
+  if (options.non_finite == NonFinitePolicy::kSkipRow) {
+    report.skipped_non_finite_lines.push_back(reader.line_number());
+    return false;
+  }
+  report.kept_non_finite_lines.push_back(reader.line_number());
+  return true;
+}
+
+}  // namespace detail
+
 CsvTimeSeries read_csv_columns(std::istream& in, const std::string& source, const CsvColumnSelection& selection,
                                const ReadOptions& options) {
   TextLineReader reader(in, source, FieldSeparator::kComma);
-  if (!reader.next_line()) reader.fail_at_end("empty file; expected a header line of column names");
-  std::vector<std::string> header;
-  for (const TextField& field : reader.fields()) header.emplace_back(field.text);
-  const std::size_t header_line = reader.line_number();
-
-  const std::size_t time_index = column_index(reader, header, selection.time_column);
-  std::vector<std::size_t> value_indices;
+  const detail::NamedColumns columns =
+      detail::read_named_header(reader, selection.time_column, selection.time_unit, selection.value_columns);
   CsvTimeSeries series;
-  for (const std::string& name : selection.value_columns) {
-    value_indices.push_back(column_index(reader, header, name));
-    series.value_columns.push_back(header[value_indices.back()]);
-  }
+  for (std::size_t k = 0; k < columns.value_indices.size(); ++k) series.value_columns.push_back(columns.value_name(k));
 
-  const std::string layout = "the columns named in the header on line " + std::to_string(header_line);
-  const detail::RowFormat format{header.size(), layout, time_index, selection.time_unit};
   std::vector<double> values;  // row-major while reading; copied into the matrix at the end
-  std::vector<double> row(value_indices.size());
-  reader.next_data_line();
-  detail::read_timed_rows(reader, format, options, series.report, [&](TimeNs t_ns) {
-    bool finite = true;
-    for (std::size_t k = 0; k < value_indices.size(); ++k) {
-      const TextField& field = reader.fields()[value_indices[k]];
-      const Parsed<double> number = parse_number_text(field.text);
-      if (!number.ok()) reader.fail(field, "column '" + header[value_indices[k]] + "': " + number.error);
-      if (!std::isfinite(number.value) && options.non_finite == NonFinitePolicy::kError) {
-        reader.fail(field, "column '" + header[value_indices[k]] + "': " + quoted_excerpt(field.text) +
-                               " is not finite; expected a finite number (NonFinitePolicy::kKeep or kSkipRow "
-                               "accept such rows and report them)");
-      }
-      finite = finite && std::isfinite(number.value);
-      row[k] = number.value;
-    }
-    if (!finite && options.non_finite == NonFinitePolicy::kSkipRow) {
-      series.report.skipped_non_finite_lines.push_back(reader.line_number());
-      return false;
-    }
-    if (!finite) series.report.kept_non_finite_lines.push_back(reader.line_number());
+  std::vector<double> row(columns.value_indices.size());
+  detail::read_timed_rows(reader, columns.row_format(), options, series.report, [&](TimeNs t_ns) {
+    if (!detail::read_named_values(reader, columns, options, series.report, row)) return false;
     series.t_ns.push_back(t_ns);
     values.insert(values.end(), row.begin(), row.end());
     return true;
   });
   const auto rows = static_cast<Eigen::Index>(series.t_ns.size());
-  const auto cols = static_cast<Eigen::Index>(value_indices.size());
+  const auto cols = static_cast<Eigen::Index>(columns.value_indices.size());
   series.values = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       values.data(), rows, cols);
   return series;

@@ -73,24 +73,30 @@ Eigen::Vector3d vector3(const TextLineReader& reader, std::size_t first, std::st
   return v;
 }
 
+SO3d unit_quaternion(const TextLineReader& reader, const TextField& first_field, const Eigen::Vector4d& q,
+                     const ReadOptions& options, ReadReport& report) {
+  const double norm = q.norm();
+  const double deviation = std::abs(norm - 1.0);
+  if (!(deviation <= options.quaternion_norm_tolerance)) {
+    reader.fail(first_field, "quaternion (qx, qy, qz, qw) = (" + format_double(q(0)) + ", " + format_double(q(1)) +
+                                 ", " + format_double(q(2)) + ", " + format_double(q(3)) + ") has norm " +
+                                 format_double(norm) + "; expected |norm - 1| <= " +
+                                 format_double(options.quaternion_norm_tolerance) +
+                                 " (ReadOptions::quaternion_norm_tolerance)");
+  }
+  report.max_quaternion_norm_error = std::max(report.max_quaternion_norm_error, deviation);
+  // Within the group's tolerance from_parameters keeps unit-up-to-rounding quaternions bit for
+  // bit (exact round trips, and equal values in any file format give bit-identical fits);
+  // beyond it, normalise here.
+  return SO3d::from_parameters(deviation <= SO3d::kUnitNormTolerance ? q : Eigen::Vector4d(q / norm));
+}
+
 SO3d unit_quaternion(const TextLineReader& reader, std::size_t x, std::size_t y, std::size_t z, std::size_t w,
                      const ReadOptions& options, ReadReport& report) {
   const auto& f = reader.fields();
   const Eigen::Vector4d q(reader.finite_number(f[x], "qx"), reader.finite_number(f[y], "qy"),
                           reader.finite_number(f[z], "qz"), reader.finite_number(f[w], "qw"));
-  const double norm = q.norm();
-  const double deviation = std::abs(norm - 1.0);
-  if (!(deviation <= options.quaternion_norm_tolerance)) {
-    reader.fail(f[std::min({x, y, z, w})],
-                "quaternion (qx, qy, qz, qw) = (" + format_double(q(0)) + ", " + format_double(q(1)) + ", " +
-                    format_double(q(2)) + ", " + format_double(q(3)) + ") has norm " + format_double(norm) +
-                    "; expected |norm - 1| <= " + format_double(options.quaternion_norm_tolerance) +
-                    " (ReadOptions::quaternion_norm_tolerance)");
-  }
-  report.max_quaternion_norm_error = std::max(report.max_quaternion_norm_error, deviation);
-  // Within the group's tolerance from_parameters keeps unit-up-to-rounding quaternions bit for
-  // bit (exact round trips); beyond it, normalise here.
-  return SO3d::from_parameters(deviation <= SO3d::kUnitNormTolerance ? q : Eigen::Vector4d(q / norm));
+  return unit_quaternion(reader, f[std::min({x, y, z, w})], q, options, report);
 }
 
 void check_writable_time(TimeNs previous, TimeNs current, std::size_t index) {

@@ -47,6 +47,9 @@ Eigen::Vector3d vector3(const TextLineReader& reader, std::size_t first, std::st
 /// the first of the four fields naming the norm.
 SO3d unit_quaternion(const TextLineReader& reader, std::size_t x, std::size_t y, std::size_t z, std::size_t w,
                      const ReadOptions& options, ReadReport& report);
+/// The same rule for a quaternion (x, y, z, w) already parsed; an error is reported at `first_field`.
+SO3d unit_quaternion(const TextLineReader& reader, const TextField& first_field, const Eigen::Vector4d& q,
+                     const ReadOptions& options, ReadReport& report);
 
 void check_writable_time(TimeNs previous, TimeNs current, std::size_t index);
 void check_writable_values(const Eigen::Ref<const Eigen::VectorXd>& values, std::size_t index);

@@ -31,9 +31,7 @@ namespace {
 struct FitCommandOptions {
   std::string poses_path;
   std::string pose_format = "tum";
-  std::string csv_time_column = "t_ns";
-  std::string csv_time_unit = "ns";
-  std::vector<std::string> csv_columns = {"tx", "ty", "tz", "qx", "qy", "qz", "qw"};
+  io::PoseCsvColumns csv;
   std::optional<std::string> imu_path, imu_noise_path;
   std::vector<double> imu_noise_scale = {1.0, 1.0};
   std::string out_path;
@@ -98,8 +96,8 @@ std::filesystem::path beside(const std::string& out, const std::string& suffix) 
 
 void run_fit(const FitCommandOptions& o) {
   if (o.imu_noise_path && !o.imu_path) throw_usage_error("--imu-noise needs --imu");
-  if (o.pose_format != "csv" && (o.csv_time_column != "t_ns" || o.csv_time_unit != "ns")) {
-    throw_usage_error("--csv-time-column and --csv-time-unit apply to --pose-format csv only");
+  if (o.pose_format != "csv" && !(o.csv == io::PoseCsvColumns{})) {
+    throw_usage_error("--csv-time-column, --csv-time-unit and --csv-columns apply to --pose-format csv only");
   }
   io::ReadOptions read_options;
   read_options.duplicates = o.duplicates == "keep-first" ? io::DuplicatePolicy::kKeepFirst : io::DuplicatePolicy::kError;
@@ -128,8 +126,7 @@ void run_fit(const FitCommandOptions& o) {
   // Read everything before solving, so a bad file fails fast.
   io::ReadReport pose_report, imu_report;
   std::vector<PoseSample> all_poses =
-      read_poses(o.poses_path, pose_format(o.pose_format), {o.csv_time_column, o.csv_time_unit, o.csv_columns},
-                 read_options, pose_report);
+      read_poses(o.poses_path, pose_format(o.pose_format), o.csv, read_options, pose_report);
   std::vector<ImuSample> all_imu;
   if (o.imu_path) {
     all_imu = read_imu(*o.imu_path, read_options, imu_report);
@@ -249,11 +246,16 @@ void add_fit_command(CLI::App& app) {
                   "quaternion w first); csv: named columns (--csv-columns, --csv-time-column)")
       ->check(CLI::IsMember({"tum", "euroc", "csv"}))
       ->capture_default_str();
-  fit->add_option("--csv-time-column", o->csv_time_column, "csv: the time column")->capture_default_str();
-  fit->add_option("--csv-time-unit", o->csv_time_unit, "csv: unit of the time column")
+  fit->add_option("--csv-time-column", o->csv.time, "csv: the time column")->capture_default_str();
+  fit->add_option_function<std::string>(
+         "--csv-time-unit",
+         [o](const std::string& unit) {
+           o->csv.time_unit = unit == "s" ? io::TimeUnit::kSeconds : io::TimeUnit::kNanoseconds;
+         },
+         "csv: unit of the time column")
       ->check(CLI::IsMember({"ns", "s"}))
-      ->capture_default_str();
-  fit->add_option("--csv-columns", o->csv_columns, "csv: the 7 columns tx,ty,tz,qx,qy,qz,qw (eval's names)")
+      ->default_str("ns");
+  fit->add_option("--csv-columns", o->csv.values, "csv: the 7 columns tx,ty,tz,qx,qy,qz,qw (eval's names)")
       ->delimiter(',')
       ->capture_default_str();
   CLI::Option* imu = fit->add_option("--imu", o->imu_path, "IMU measurements, EuRoC imu0/data.csv");
