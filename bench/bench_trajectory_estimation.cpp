@@ -5,9 +5,12 @@
 // (preprocessing included, as Ceres' total_time_in_seconds; problem construction excluded).
 //
 // Names are DIFFERENTIATION/GROUP/kK/MEASUREMENT with DIFFERENTIATION one of
-//   baseline_autodiff   (a) ceres::Jet through the product-rule baseline (ProductRuleDerivatives)
-//   ours_autodiff       (b) ceres::Jet through our recurrences (RecurrenceDerivatives)
-//   ours_analytic       (c) our analytic Jacobians
+//   baseline_autodiff         (a) ceres::Jet through the product-rule baseline (ProductRuleDerivatives)
+//   ours_autodiff             (b) ceres::Jet through our recurrences (RecurrenceDerivatives)
+//   ours_analytic             (c) our analytic Jacobians
+//   baseline_autodiff_fixed   (a′), ours_autodiff_fixed (b′): a and b with fixed-size Jets
+// a and b as in the paper's program (DynamicAutoDiffCostFunction, stride 4); see
+// simulated_trajectory_experiment.hpp.
 // Counters: final_cost, initial_cost, iterations, the Ceres timings of the last solve (total,
 // Jacobian evaluation, linear solver; wall seconds) and the largest control-point error against
 // the ground truth [rad / rad + translation units].
@@ -37,7 +40,7 @@ const SimulatedTrajectory<G, K>& simulation() {
   return sim;
 }
 
-/// The analytic solve of a configuration, the reference of all three differentiations.
+/// The analytic solve of a configuration, the reference of every differentiation.
 template <LieGroup G, int K, int Order>
 const ceres::Solver::Summary& reference() {
   static const ceres::Solver::Summary summary = [] {

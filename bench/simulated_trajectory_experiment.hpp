@@ -11,10 +11,17 @@
 //   solver           Levenberg–Marquardt, SPARSE_NORMAL_CHOLESKY, 200 iterations at most, one
 //                    thread, gradient and function tolerance 0.01·1e-10.
 //
-// The three ways to differentiate that the benchmark compares (same residuals, same solver):
-//   baseline_autodiff   ceres::Jet through the product rule of the prior work (math.md §4)
-//   ours_autodiff       ceres::Jet through our O(k) recurrences
-//   ours_analytic       our analytic Jacobians (include/liespline/jacobians)
+// The ways to differentiate that the benchmark compares (same residuals, same solver):
+//   baseline_autodiff         (a) ceres::Jet through the product rule of the prior work (math.md §4)
+//   ours_autodiff             (b) ceres::Jet through our O(k) recurrences
+//   ours_analytic             (c) our analytic Jacobians (include/liespline/jacobians)
+//   baseline_autodiff_fixed   (a′) as a, with a fixed-size ceres::AutoDiffCostFunction
+//   ours_autodiff_fixed       (b′) as b, with a fixed-size ceres::AutoDiffCostFunction
+// a and b are the paper's program: one ceres::DynamicAutoDiffCostFunction per measurement with
+// Ceres' default stride of 4 derivatives per pass (K·num_parameters / 4 passes: 4 for SO(3)
+// K = 4, 11 for SE(3) K = 6). a′ and b′ differentiate every parameter in one pass, the fastest
+// autodiff Ceres offers, so the ratios against them show what analytic Jacobians gain over the
+// best autodiff rather than over the paper's.
 // In every variant the value residual computes the spline value the same way, as in the paper.
 
 #include <ceres/ceres.h>
@@ -31,6 +38,7 @@
 
 #include <Eigen/Core>
 
+#include "liespline/optimisation/fitting/dynamic_autodiff.hpp"
 #include "liespline/optimisation/lie_group_manifold.hpp"
 #include "liespline/optimisation/residuals/baseline_derivatives.hpp"
 #include "liespline/optimisation/residuals/cost_functions.hpp"
@@ -39,18 +47,31 @@
 
 namespace liespline::bench {
 
-enum class Differentiation { baseline_autodiff, ours_autodiff, ours_analytic };
+enum class Differentiation {
+  baseline_autodiff,
+  ours_autodiff,
+  ours_analytic,
+  baseline_autodiff_fixed,
+  ours_autodiff_fixed,
+};
+/// ours_analytic last: the reference the others are compared with.
 inline constexpr Differentiation kAllDifferentiations[] = {
-    Differentiation::baseline_autodiff, Differentiation::ours_autodiff, Differentiation::ours_analytic};
+    Differentiation::baseline_autodiff, Differentiation::ours_autodiff, Differentiation::baseline_autodiff_fixed,
+    Differentiation::ours_autodiff_fixed, Differentiation::ours_analytic};
 
 inline const char* name_of(Differentiation d) {
   switch (d) {
     case Differentiation::baseline_autodiff: return "baseline_autodiff";
     case Differentiation::ours_autodiff: return "ours_autodiff";
     case Differentiation::ours_analytic: return "ours_analytic";
+    case Differentiation::baseline_autodiff_fixed: return "baseline_autodiff_fixed";
+    case Differentiation::ours_autodiff_fixed: return "ours_autodiff_fixed";
   }
   return "?";
 }
+
+/// Ceres' default stride of DynamicAutoDiffCostFunction, which the paper's program used.
+inline constexpr int kPaperAutodiffStride = 4;
 
 /// Sizes and rates of the experiment; the defaults are the paper's (100 + K control points).
 struct ExperimentLayout {
@@ -167,9 +188,17 @@ class TrajectoryEstimation {
   void add(const SegmentLocation& at, const Make& make, Differentiation how) {
     std::unique_ptr<ceres::CostFunction> cost;
     switch (how) {
-      case Differentiation::baseline_autodiff: cost = make_autodiff_cost_function(make(ProductRuleDerivatives{})); break;
-      case Differentiation::ours_autodiff: cost = make_autodiff_cost_function(make(RecurrenceDerivatives{})); break;
+      case Differentiation::baseline_autodiff:
+        cost = make_dynamic_autodiff_cost_function<kPaperAutodiffStride>(make(ProductRuleDerivatives{}));
+        break;
+      case Differentiation::ours_autodiff:
+        cost = make_dynamic_autodiff_cost_function<kPaperAutodiffStride>(make(RecurrenceDerivatives{}));
+        break;
       case Differentiation::ours_analytic: cost = make_analytic_cost_function(make(RecurrenceDerivatives{})); break;
+      case Differentiation::baseline_autodiff_fixed:
+        cost = make_autodiff_cost_function(make(ProductRuleDerivatives{}));
+        break;
+      case Differentiation::ours_autodiff_fixed: cost = make_autodiff_cost_function(make(RecurrenceDerivatives{})); break;
     }
     std::vector<double*> blocks;
     for (int m = 0; m < K; ++m) blocks.push_back(parameters_[at.index + m].data());

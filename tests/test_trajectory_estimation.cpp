@@ -1,7 +1,8 @@
 // The simulated trajectory-estimation experiment of bench_trajectory_estimation (math.md §5.1)
-// at reduced size: SO(3), K = 4, 12 control points, velocity measurements. The three ways of
-// differentiating (baseline autodiff, ours autodiff, ours analytic) must solve the same problem
-// to the same optimum in the same number of iterations, and recover the noise-free truth.
+// at reduced size: SO(3), K = 4, 12 control points, velocity measurements. Every way of
+// differentiating (baseline and ours with dynamic and fixed-size autodiff, ours analytic) must
+// solve the same problem to the same optimum in the same number of iterations, and recover the
+// noise-free truth.
 
 #include <gtest/gtest.h>
 
@@ -12,7 +13,7 @@
 namespace liespline::bench {
 namespace {
 
-TEST(TrajectoryEstimation, ThreeDifferentiationsReachTheSameCostAndTheTruth) {
+TEST(TrajectoryEstimation, EveryDifferentiationReachesTheSameCostAndTheTruth) {
   constexpr int K = 4;
   const SimulatedTrajectory<SO3d, K> sim(ExperimentLayout{.extra_control_points = 8});
   ASSERT_EQ(sim.truth.num_control_points(), 12u);
@@ -20,6 +21,7 @@ TEST(TrajectoryEstimation, ThreeDifferentiationsReachTheSameCostAndTheTruth) {
   ASSERT_EQ(sim.derivative_times.size(), 180u);  // every 0.1 s from 0.05 s
   ASSERT_GT(max_distance(sim.start, sim.truth.control_points()), 0.1);  // the solver has work to do
 
+  static_assert(kAllDifferentiations[std::size(kAllDifferentiations) - 1] == Differentiation::ours_analytic);
   std::vector<ceres::Solver::Summary> summaries;
   double measurement_norm = 0.0;
   for (Differentiation how : kAllDifferentiations) {

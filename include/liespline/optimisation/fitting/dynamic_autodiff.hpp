@@ -35,10 +35,12 @@ struct DynamicAutoDiffResidual {
 
 }  // namespace detail
 
-template <ResidualDefinition Residual>
+/// Stride: derivatives per Jet pass; the benchmark of the paper's experiment passes Ceres'
+/// default 4, which the paper's program used.
+template <int Stride = kDynamicAutodiffStride, ResidualDefinition Residual>
 std::unique_ptr<ceres::CostFunction> make_dynamic_autodiff_cost_function(Residual residual) {
   using Functor = detail::DynamicAutoDiffResidual<Residual>;
-  auto cost = std::make_unique<ceres::DynamicAutoDiffCostFunction<Functor, kDynamicAutodiffStride>>(
+  auto cost = std::make_unique<ceres::DynamicAutoDiffCostFunction<Functor, Stride>>(
       new Functor{std::move(residual)});
   for (int size : Residual::Layout::ambient_sizes) cost->AddParameterBlock(size);
   cost->SetNumResiduals(Residual::kResiduals);
