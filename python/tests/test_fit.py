@@ -51,14 +51,6 @@ def simulated_imu(truth, rng, gyro_bias, accel_bias):
             "accel": s["specific_force"] + accel_bias + rng.normal(scale=sa, size=(len(t), 3))}
 
 
-def errors_against(truth, spline):
-    t = np.linspace(truth.t_min_ns, truth.t_max_ns, 500).astype(np.int64)
-    a, b = truth.evaluate(t), spline.evaluate(t)
-    position = np.abs(a["translation"] - b["translation"]).max()
-    rotation = (Rotation.from_quat(a["quaternion"]).inv() * Rotation.from_quat(b["quaternion"])).magnitude().max()
-    return position, rotation
-
-
 def cubic_basis_matrix(spline, t_ns):
     """Rows: the uniform cubic B-spline weights of the control points at t_ns (the R^3 part of a
     split spline is the standard B-spline sum of its control points)."""
@@ -80,6 +72,23 @@ def pose_only_sigma(spline, t_poses, t_eval):
     return np.sqrt(np.einsum("ij,jk,ik->i", Be, np.linalg.inv(B.T @ B), Be))
 
 
+def assert_within_pose_only_posterior(truth, spline, poses, sigma_meas=1e-3):
+    """The fit's error against the truth, pointwise: for a pose-only fit it is Gaussian with
+    σ(t) = σ_meas·pose_only_sigma (largest at the ends, where the end control points have the
+    fewest poses: 0.8 mm here against 0.33 mm on average). Per axis 5σ(t) (p = 5.7e-7 per value,
+    < 1e-3 over the 1500 values), for the 3-dof rotation angle 6σ(t) (P(χ₃ > 6) < 1e-7). More
+    measurements only shrink the posterior (IMU residuals add positive semi-definite information
+    to the control points, also after marginalising the biases they bring), so the bound holds for
+    a pose + IMU fit too."""
+    t = np.linspace(truth.t_min_ns, truth.t_max_ns, 500).astype(np.int64)
+    a, b = truth.evaluate(t), spline.evaluate(t)
+    sigma = sigma_meas * pose_only_sigma(truth, poses["t_ns"], t)
+    position = np.abs(a["translation"] - b["translation"])
+    rotation = (Rotation.from_quat(a["quaternion"]).inv() * Rotation.from_quat(b["quaternion"])).magnitude()
+    assert (position < 5 * sigma[:, None]).all(), (position / sigma[:, None]).max()
+    assert (rotation < 6 * sigma).all(), (rotation / sigma).max()
+
+
 def test_pose_fit_recovers_the_trajectory(truth):
     poses = simulated_poses(truth, np.random.default_rng(1))
     calls = []
@@ -87,17 +96,7 @@ def test_pose_fit_recovers_the_trajectory(truth):
                                               rotation_sigma_rad=1e-3, progress=calls.append)
     assert type(spline) is liespline.SplitSpline
     assert (spline.order, spline.dt_ns, spline.interval) == (4, DT_NS, truth.interval)
-    # Bound, pointwise: the error is Gaussian with σ(t) = σ_meas·pose_only_sigma (largest at the ends,
-    # where the end control points have the fewest poses: 0.8 mm here against 0.33 mm on average).
-    # Per axis 5σ(t) (p = 5.7e-7 per value, < 1e-3 over the 1500 values), for the 3-dof rotation
-    # angle 6σ(t) (P(χ₃ > 6) < 1e-7).
-    t = np.linspace(truth.t_min_ns, truth.t_max_ns, 500).astype(np.int64)
-    a, b = truth.evaluate(t), spline.evaluate(t)
-    sigma = pose_only_sigma(truth, poses["t_ns"], t)
-    position = np.abs(a["translation"] - b["translation"])
-    rotation = (Rotation.from_quat(a["quaternion"]).inv() * Rotation.from_quat(b["quaternion"])).magnitude()
-    assert (position < 5 * 1e-3 * sigma[:, None]).all(), (position / (1e-3 * sigma[:, None])).max()
-    assert (rotation < 6 * 1e-3 * sigma).all(), (rotation / (1e-3 * sigma)).max()
+    assert_within_pose_only_posterior(truth, spline, poses)
     assert report["converged"] and report["final_cost"] < report["initial_cost"]
     assert report["num_control_points"] == spline.num_control_points == truth.num_control_points
     rms = {entry["sensor"]: entry for entry in report["residual_rms"]}
@@ -136,8 +135,7 @@ def test_imu_fit_estimates_the_biases(truth):
     np.testing.assert_allclose(report["accelerometer_bias"], accel_bias, atol=0.05)
     assert {entry["sensor"] for entry in report["residual_rms"]} == {"position", "rotation", "gyroscope",
                                                                      "accelerometer"}
-    position, rotation = errors_against(truth, spline)
-    assert position < 1.5e-3 and rotation < 1.5e-3
+    assert_within_pose_only_posterior(truth, spline, poses)
 
 
 def test_bias_splines_are_returned_as_rn_splines(truth):
