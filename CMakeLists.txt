@@ -26,6 +26,11 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 if(LIESPLINE_SANITIZE)
   add_compile_options(-fsanitize=${LIESPLINE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${LIESPLINE_SANITIZE})
+  # Executables without PIE: an instrumented -O0 binary carries 35-160 MB of data with pointers
+  # (sanitizer metadata), and as a PIE each start relocates all of it: 0.9 s of CPU for
+  # test_fitter and the CLI, 0.3 s without, for each of the ~500 test processes and every CLI
+  # run of the end-to-end tests.
+  add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
 endif()
 if(NOT LIESPLINE_FLATTEN)
   add_compile_definitions(LIESPLINE_NO_FLATTEN)

@@ -51,11 +51,17 @@ if(TARGET liespline::fit)
   liespline_add_test(test_fitter liespline::fit)
   liespline_add_test(test_fitter_input liespline::fit GTest::gmock)
   liespline_add_test(test_fit_real_data liespline::fit)
-  # Sanitizer and unoptimised builds fit shorter excerpts (the test says which).
-  if(LIESPLINE_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug")
-    target_compile_definitions(test_fit_real_data PRIVATE LIESPLINE_SHORT_FITS)
-  endif()
 endif()
+
+# Sanitizer and unoptimised builds run 5-20x slower: the fitting tests then fit shorter excerpts
+# and smaller problems (each test says which); the checks stay the same.
+function(liespline_short_fits_in_slow_builds name)
+  if(TARGET ${name} AND (LIESPLINE_SANITIZE OR CMAKE_BUILD_TYPE STREQUAL "Debug"))
+    target_compile_definitions(${name} PRIVATE LIESPLINE_SHORT_FITS)
+  endif()
+endfunction()
+liespline_short_fits_in_slow_builds(test_fit_real_data)
+liespline_short_fits_in_slow_builds(test_fitter)
 
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
 liespline_add_test(test_simulation)
@@ -70,6 +76,7 @@ if(TARGET liespline)
   liespline_add_cli_test(test_cli_simulate)
   liespline_add_cli_test(test_cli_fit)
   liespline_add_cli_test(test_cli_demo)
+  liespline_short_fits_in_slow_builds(test_cli_demo)
 endif()
 
 # examples/cmake_consumer builds against the installed package (cmake --install to a fresh prefix).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,12 +21,14 @@ namespace fs = std::filesystem;
 
 using Demo = test::CliTest;
 
-// Sanitizer builds run unoptimised: a shorter run keeps the suite's time small. The bounds below
-// scale with the run (they are per-sample averages), so they hold for both.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kDuration = 8.0;
+// Sanitizer and unoptimised builds (LIESPLINE_SHORT_FITS, tests/CMakeLists.txt) run shorter
+// demos: the bounds below scale with the run (they are per-sample averages), so they hold for both.
+#ifdef LIESPLINE_SHORT_FITS
+constexpr double kDuration = 4.0;
+constexpr const char* kShortDuration = "2";
 #else
 constexpr double kDuration = 20.0;
+constexpr const char* kShortDuration = "4";
 #endif
 
 double norm3(const nlohmann::json& v) {
@@ -95,9 +98,10 @@ TEST_F(Demo, AccuracyIsWithinTheNoiseBoundsAndBothFitsAgree) {
 }
 
 TEST_F(Demo, TextReportHasEveryItem) {
-  const ToolRun r = run("demo --trajectory drone --duration 4 --seed 3");
+  const ToolRun r = run(std::string("demo --trajectory drone --duration ") + kShortDuration + " --seed 3");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const std::string item : {"liespline demo: drone motion, 4.0 s, seed 3", "analytic     baseline+autodiff",
+  for (const std::string& item : std::vector<std::string>{
+           std::string("liespline demo: drone motion, ") + kShortDuration + ".0 s, seed 3", "analytic     baseline+autodiff",
                                  "solve time [s]", "position RMS error [mm]", "orientation RMS [mrad]",
                                  "speed-up of the analytic Jacobians over baseline+autodiff", "gyroscope [rad/s]",
                                  "accelerometer [m/s^2]", "estimated", "true", "gravity [m/s^2]", "total run time"}) {
@@ -110,7 +114,7 @@ bool matplotlib_available() { return std::system("/usr/bin/python3 -c 'import ma
 TEST_F(Demo, PlotsArePngFiguresWithData) {
   if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib (apt-get install python3-matplotlib)";
   const fs::path plots = dir_ / "plots";
-  const ToolRun r = run("demo --duration 3 --plot " + quoted(plots));
+  const ToolRun r = run(std::string("demo --duration ") + kShortDuration + " --plot " + quoted(plots));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("figures: " + plots.string()), std::string::npos) << r.out;
   for (const std::string name : {"gyroscope.png", "accelerometer.png", "position.png", "residuals.png"}) {

@@ -1,6 +1,7 @@
-// Gyroscope and accelerometer cost functions: analytic vs autodiff vs numeric on the manifold,
-// both pose models, K = 4, 5, 6, with constant bias, no bias and bias spline, fixed and estimated
-// gravity (on the 2-sphere), IMU-to-body rotation and time offset.
+// Gyroscope and accelerometer cost functions: analytic vs numeric on the manifold, both pose
+// models, K = 4, 5, 6, with constant bias, no bias and bias spline, fixed and estimated gravity
+// (on the 2-sphere), IMU-to-body rotation and time offset; vs the autodiff twin at one order per
+// model (test::autodiff_twin_for).
 
 #include <ceres/manifold.h>
 #include <ceres/sphere_manifold.h>
@@ -36,6 +37,7 @@ ImuCalibration calibration(std::mt19937& rng) {
 
 TYPED_TEST(ImuResiduals, Gyroscope) {
   using Model = TypeParam;
+  constexpr test::Autodiff kTwin = test::autodiff_twin_for<Model>;
   std::mt19937 rng(13);
   using Constant = GyroscopeResidual<Model>;
   static_assert(Constant::kTrajectoryBlocks == Model::order, "the split gyroscope reads rotations only");
@@ -44,18 +46,19 @@ TYPED_TEST(ImuResiduals, Gyroscope) {
   using NoBias = GyroscopeResidual<Model, ResidualOptions{.bias_order = 0}>;
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::Vector3d measured = test::random_vector<Eigen::Vector3d>(rng);
-    expect_consistent(Constant(location(rng), measured, random_weight<3>(rng), calibration(rng)),
+    expect_consistent<kTwin>(Constant(location(rng), measured, random_weight<3>(rng), calibration(rng)),
                       random_blocks<typename Constant::Layout>(rng));
-    expect_consistent(NoBias(location(rng), measured, random_weight<3>(rng), calibration(rng)),
+    expect_consistent<kTwin>(NoBias(location(rng), measured, random_weight<3>(rng), calibration(rng)),
                       random_blocks<typename NoBias::Layout>(rng));
     Blocks blocks = random_blocks<typename Full::Layout>(rng);
     set_time_offset<Full>(blocks, 0.011);
-    expect_consistent(Full(location(rng), measured, random_weight<3>(rng), calibration(rng)), blocks);
+    expect_consistent<kTwin>(Full(location(rng), measured, random_weight<3>(rng), calibration(rng)), blocks);
   }
 }
 
 TYPED_TEST(ImuResiduals, Accelerometer) {
   using Model = TypeParam;
+  constexpr test::Autodiff kTwin = test::autodiff_twin_for<Model>;
   std::mt19937 rng(14);
   using Fixed = AccelerometerResidual<Model>;
   using Full = AccelerometerResidual<Model, ResidualOptions{.bias_order = 3, .estimate_gravity = true,
@@ -63,7 +66,7 @@ TYPED_TEST(ImuResiduals, Accelerometer) {
                                                             .estimate_time_offset = true}>;
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::Vector3d measured = 9.81 * test::random_unit_vector(rng);
-    expect_consistent(Fixed(location(rng), measured, random_weight<3>(rng), calibration(rng)),
+    expect_consistent<kTwin>(Fixed(location(rng), measured, random_weight<3>(rng), calibration(rng)),
                       random_blocks<typename Fixed::Layout>(rng));
     Blocks blocks = random_blocks<typename Full::Layout>(rng);
     set_time_offset<Full>(blocks, -0.009);
@@ -71,7 +74,7 @@ TYPED_TEST(ImuResiduals, Accelerometer) {
     const Eigen::Vector3d g = 9.81 * test::random_unit_vector(rng);
     blocks.values[Full::kGravityBlock] = {g.x(), g.y(), g.z()};
     blocks.manifolds[Full::kGravityBlock] = std::make_shared<ceres::SphereManifold<3>>();
-    expect_consistent(Full(location(rng), measured, random_weight<3>(rng), calibration(rng)), blocks);
+    expect_consistent<kTwin>(Full(location(rng), measured, random_weight<3>(rng), calibration(rng)), blocks);
   }
 }
 

@@ -4,7 +4,7 @@
 // central difference on the manifold of every block.
 //
 // The autodiff side is the dynamic twin (one Jet size for every residual, what the fitter uses),
-// by default: the fixed-size twin instantiates a Jet as wide as each residual's parameters, which
+// by default; Autodiff::kNone leaves it out (see autodiff_twin_for in residual_test_helpers.hpp): the fixed-size twin instantiates a Jet as wide as each residual's parameters, which
 // doubled these tests' compile time and memory (460 s and 5.9 GB for test_imu_residuals at -O3,
 // against 222 s and 3.0 GB). expect_consistent<Autodiff::kFixedSize> checks the fixed-size twin; a few residuals
 // per file use it, since the adapter is the same for all of them.
@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -107,22 +108,27 @@ inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFun
   return out;
 }
 
-enum class Autodiff { kDynamic, kFixedSize };
+/// The autodiff twin an expect_consistent call compares with; kNone checks the analytic
+/// Jacobians against central differences only.
+enum class Autodiff { kDynamic, kFixedSize, kNone };
 
 /// The checks of the file comment, for one residual at one set of blocks.
 /// The twin is a template argument so that only the chosen one is instantiated.
 template <Autodiff Twin = Autodiff::kDynamic, ResidualDefinition Residual>
 void expect_consistent(const Residual& residual, const Blocks& blocks) {
   const auto analytic = make_analytic_cost_function(residual);
-  const auto autodiff = [&] {
-    if constexpr (Twin == Autodiff::kDynamic) return make_dynamic_autodiff_cost_function(residual);
-    else return make_autodiff_cost_function(residual);
-  }();
   ASSERT_EQ(analytic->parameter_block_sizes().size(), blocks.values.size());
   const Evaluation a = evaluate(*analytic, blocks);
-  const Evaluation d = evaluate(*autodiff, blocks);
   const double residual_scale = std::max(1.0, a.residual.cwiseAbs().maxCoeff());
-  EXPECT_TRUE(matrices_near(a.residual, d.residual, 0.0, 1e-12 * residual_scale)) << "residual";
+  std::optional<Evaluation> d;
+  if constexpr (Twin != Autodiff::kNone) {
+    const auto autodiff = [&] {
+      if constexpr (Twin == Autodiff::kDynamic) return make_dynamic_autodiff_cost_function(residual);
+      else return make_autodiff_cost_function(residual);
+    }();
+    d = evaluate(*autodiff, blocks);
+    EXPECT_TRUE(matrices_near(a.residual, d->residual, 0.0, 1e-12 * residual_scale)) << "residual";
+  }
   // Without Jacobians the analytic cost function takes the templated path; it must agree too.
   Eigen::VectorXd plain(a.residual.size());
   const auto p = blocks.pointers();
@@ -131,8 +137,10 @@ void expect_consistent(const Residual& residual, const Blocks& blocks) {
   const auto numeric = numeric_tangent_jacobians(*analytic, blocks);
   for (std::size_t b = 0; b < blocks.values.size(); ++b) {
     const double scale = std::max(1.0, a.tangent_jacobians[b].cwiseAbs().maxCoeff());
-    EXPECT_TRUE(matrices_near(a.tangent_jacobians[b], d.tangent_jacobians[b], 1e-9, 1e-9 * scale))
-        << "analytic vs autodiff, block " << b;
+    if (d) {
+      EXPECT_TRUE(matrices_near(a.tangent_jacobians[b], d->tangent_jacobians[b], 1e-9, 1e-9 * scale))
+          << "analytic vs autodiff, block " << b;
+    }
     EXPECT_TRUE(matrices_near(a.tangent_jacobians[b], numeric[b], 1e-6, 1e-7 * scale))
         << "analytic vs numeric, block " << b;
     // A block whose Jacobian is zero would pass trivially; every block must matter.

@@ -2,6 +2,7 @@
 // Shared fixtures of the residual tests: segment locations, weights, model lists.
 
 #include <random>
+#include <type_traits>
 
 #include "liespline/optimisation/residuals/pose_models.hpp"
 #include "liespline/optimisation/residuals/residual_options.hpp"
@@ -30,6 +31,18 @@ void set_time_offset(Blocks& blocks, double tau) {
 
 using PoseModels = ::testing::Types<SplitPoseModel<4>, SplitPoseModel<5>, SplitPoseModel<6>, SE3PoseModel<4>,
                                     SE3PoseModel<5>, SE3PoseModel<6>>;
+
+/// Which residuals of the typed tests are also compared with an autodiff twin: every order is
+/// checked against central differences on the manifold, the twin at one order per pose model
+/// (split K = 4, the fitter's default; SE(3) K = 6, the widest Jets). The twin is the same template
+/// for every K, while its Jet instantiations were most of the compile time of test_residuals and
+/// test_imu_residuals (208 s and 154 s at -O2, more under the sanitizers, for 80 and 30 of them).
+template <class Model>
+inline constexpr Autodiff autodiff_twin_for =
+    Model::order == (std::is_same_v<Model, SplitPoseModel<Model::order>> ? 4 : 6) ? Autodiff::kDynamic : Autodiff::kNone;
+static_assert(autodiff_twin_for<SplitPoseModel<4>> == Autodiff::kDynamic &&
+              autodiff_twin_for<SE3PoseModel<6>> == Autodiff::kDynamic &&
+              autodiff_twin_for<SplitPoseModel<6>> == Autodiff::kNone && autodiff_twin_for<SE3PoseModel<4>> == Autodiff::kNone);
 
 inline constexpr ResidualOptions kTimeOffset{.estimate_time_offset = true};
 
