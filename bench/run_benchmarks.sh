@@ -2,8 +2,8 @@
 # Builds the benchmarks twice (Release -O2, and -O3 -march=native), runs them and prints the
 # markdown tables of docs/benchmarks.md. Usage: bench/run_benchmarks.sh [filter regex]
 # Ratios are taken within one run: the machines are shared and absolute ns drift.
-# Environment: LIESPLINE_BENCH_PROGRAMS (default "evaluation jacobians trajectory_estimation")
-# selects the programs, LIESPLINE_BENCH_BUILD (default build-bench) the build directories'
+# Environment: LIESPLINE_BENCH_PROGRAMS (default "evaluation jacobians trajectory_estimation";
+# also "euroc_fit", which reads ../shared/data or LIESPLINE_SHARED_DIR) selects the programs, LIESPLINE_BENCH_BUILD (default build-bench) the build directories'
 # prefix (PREFIX-O2, PREFIX-native; JSON results in PREFIX-results).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,6 +30,8 @@ done
 for program in "${programs[@]}"; do
   if [ "$program" = trajectory_estimation ]; then
     python3 bench/trajectory_estimation_table.py "$out/$program-O2.json" "$out/$program-native.json"
+  elif [ "$program" = euroc_fit ]; then
+    python3 bench/euroc_fit_table.py "$out/$program-O2.json" "$out/$program-native.json"
   else
     python3 bench/benchmark_tables.py "$program" "$out/$program-O2.json" "$out/$program-native.json"
   fi
