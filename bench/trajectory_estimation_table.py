@@ -60,8 +60,8 @@ def table(context, runs, errors):
         iterations = sorted({int(x["iterations"]) for x in b if x is not None})
         ratio = lambda n, d: "–" if b[n] is None or b[d] is None else f"{seconds(b[n]) / seconds(b[d]):.1f}×"
         lines.append("| " + " | ".join([group.replace("SO3", "SO(3)").replace("SE3", "SE(3)"), str(k), measurement] +
-                                       time + cost + ["/".join(map(str, iterations)), ratio(0, 2), ratio(1, 2),
-                                        ratio(3, 2), ratio(4, 2)]) + " |")
+                                       time + cost + ["/".join(map(str, iterations))] +
+                                       [ratio(n, 2) for n in (0, 1, 3, 4)]) + " |")
     for (key, variant), message in sorted(errors.items()):
         lines.append(f"\n**{variant}/{key[0]}/k{key[1]}/{key[2]} failed:** {message}")
     return "\n".join(lines)

@@ -107,6 +107,16 @@ void expect_same(const SO3d& a, const SO3d& b) {
   EXPECT_EQ(a.parameters(), b.parameters()) << a.parameters().transpose() << " vs " << b.parameters().transpose();
 }
 
+// Same times, positions and quaternions, bit for bit.
+void expect_same_poses(const std::vector<io::PoseSample>& read, const std::vector<io::PoseSample>& expected) {
+  ASSERT_EQ(read.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(read[i].t_ns, expected[i].t_ns);
+    EXPECT_EQ(read[i].position, expected[i].position);
+    expect_same(read[i].rotation, expected[i].rotation);
+  }
+}
+
 // ---- exact time and number text ----
 
 TEST(TimeText, SecondsWithNineDecimalsAreExactNanoseconds) {
@@ -205,12 +215,7 @@ TEST(Tum, WriterReaderRoundTripIsExact) {
   io::write_tum_trajectory(out, poses);
   EXPECT_NE(out.str().find("1403636579.758555508 "), std::string::npos);  // 9 decimals
   const auto read = tum(out.str());
-  ASSERT_EQ(read.samples.size(), poses.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    EXPECT_EQ(read.samples[i].t_ns, poses[i].t_ns);
-    EXPECT_EQ(read.samples[i].position, poses[i].position);
-    expect_same(read.samples[i].rotation, poses[i].rotation);
-  }
+  expect_same_poses(read.samples, poses);
   EXPECT_EQ(read.report.data_rows, poses.size());
   EXPECT_TRUE(read.report.skipped_duplicate_lines.empty());
 }
@@ -465,13 +470,8 @@ TEST(CsvPoses, NamedColumnsInAnyOrderGiveTheSamePosesAsTumBitForBit) {
   const io::PoseCsvColumns columns{"t", io::TimeUnit::kSeconds, {"px", "py", "pz", "x", "y", "z", "w"}};
   const auto from_csv = csv_poses(csv, columns);
   const auto from_tum = tum(tum_text.str());
-  ASSERT_EQ(from_csv.samples.size(), poses.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    EXPECT_EQ(from_csv.samples[i].t_ns, poses[i].t_ns);
-    EXPECT_EQ(from_csv.samples[i].position, poses[i].position);
-    expect_same(from_csv.samples[i].rotation, poses[i].rotation);
-    expect_same(from_csv.samples[i].rotation, from_tum.samples[i].rotation);
-  }
+  expect_same_poses(from_csv.samples, poses);
+  expect_same_poses(from_csv.samples, from_tum.samples);
   EXPECT_EQ(from_csv.report.max_quaternion_norm_error, from_tum.report.max_quaternion_norm_error);
   EXPECT_GT(from_csv.report.max_quaternion_norm_error, 0.0);
   // The defaults are the columns `liespline eval` writes.

@@ -50,11 +50,11 @@ NamedColumns read_named_header(TextLineReader& reader, const std::string& time_c
   if (!reader.next_line()) reader.fail_at_end("empty file; expected a header line of column names");
   NamedColumns columns;
   for (const TextField& field : reader.fields()) columns.header.emplace_back(field.text);
-  columns.header_line = reader.line_number();
+  const std::size_t header_line = reader.line_number();
   columns.time_index = column_index(reader, columns.header, time_column);
   columns.time_unit = time_unit;
   for (const std::string& name : value_columns) columns.value_indices.push_back(column_index(reader, columns.header, name));
-  columns.layout = "the columns named in the header on line " + std::to_string(columns.header_line);
+  columns.layout = "the columns named in the header on line " + std::to_string(header_line);
   reader.next_data_line();
   return columns;
 }

@@ -17,7 +17,6 @@ namespace liespline::io::detail {
 /// The header of a named-column CSV and where the requested columns are in it.
 struct NamedColumns {
   std::vector<std::string> header;          ///< every header field, as written
-  std::size_t header_line = 0;
   std::size_t time_index = 0;
   TimeUnit time_unit = TimeUnit::kNanoseconds;
   std::vector<std::size_t> value_indices;  ///< one per requested value column, in request order
