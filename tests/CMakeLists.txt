@@ -18,13 +18,31 @@ find_package(Ceres REQUIRED)
 # Tests whose label is in LIESPLINE_TEST_LABELS_NOT_BUILT are neither built nor registered
 # (scripts/test leaves scalar_types out of the sanitizer build, and says why).
 set(LIESPLINE_TEST_LABELS_NOT_BUILT "" CACHE STRING "Test labels whose test executables are not built")
+# The typed tests over spline orders at fewer orders: the lowest and highest of each group, and
+# the residual tests at one order per pose model (the test_support headers say which); scripts/test
+# sets it for the sanitizer suite, and says why.
+option(LIESPLINE_TEST_FEWER_ORDERS "Typed tests over orders at fewer orders (sanitizer suite)" OFF)
+# GoogleTest, Ceres and Eigen are parsed once for all test files, as one precompiled header (about
+# 3.5 s of every test file's compile time otherwise). A precompiled header is valid only with the
+# compile definitions it was built with, so every test links what its host links (Ceres brings
+# GFLAGS_IS_A_DLL=0); the liespline headers stay out of it, so that each test file still has to
+# include what it uses from the library.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers_host.cpp "// the host of the tests' precompiled header\n")
+add_library(liespline_test_headers OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers_host.cpp)
+target_link_libraries(liespline_test_headers PRIVATE liespline::core GTest::gtest Ceres::ceres)
+target_precompile_headers(liespline_test_headers PRIVATE <gtest/gtest.h> <ceres/ceres.h> <Eigen/Core> <Eigen/Geometry>
+  <random> <string> <vector>)
 function(liespline_add_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "LABEL" "")
   if(arg_LABEL IN_LIST LIESPLINE_TEST_LABELS_NOT_BUILT)
     return()
   endif()
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE liespline::core GTest::gtest_main ${arg_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE liespline::core GTest::gtest_main Ceres::ceres ${arg_UNPARSED_ARGUMENTS})
+  target_precompile_headers(${name} REUSE_FROM liespline_test_headers)
+  if(LIESPLINE_TEST_FEWER_ORDERS)
+    target_compile_definitions(${name} PRIVATE LIESPLINE_TEST_FEWER_ORDERS)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
     PROPERTIES ENVIRONMENT "LIESPLINE_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared" LABELS "${arg_LABEL}")

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "liespline/io/spline_io.hpp"
+#include "liespline/optimisation/fit_orders.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
 #include "test_support/exception_message.hpp"
 
@@ -156,19 +157,23 @@ TEST(FitterInput, TooFewMeasurementsForTheKnotsNameTheControlPoint) {
 }
 
 TEST(FitterInput, UnsupportedOrdersAndModesNameTheRange) {
+  // The ranges are the compiled ones (LIESPLINE_FIT_ORDERS, LIESPLINE_AUTODIFF_FIT_ORDERS).
+  const auto range = [](int lo, int hi) { return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]"; };
+  const auto rejected = [&](FitOptions options, int order) {
+    options.order = order;
+    return message_of<InvalidArgument>([&] { fit_trajectory(clean_input(), options); });
+  };
   FitOptions options;
-  options.order = 8;
-  EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(clean_input(), options); }),
-              AllOf(HasSubstr("order 8"), HasSubstr("analytic"), HasSubstr("[3, 7]")));
-  options.order = 2;
-  EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(clean_input(), options); }), HasSubstr("[3, 7]"));
-  options.order = 3;
+  const std::string analytic = range(kMinFitOrder, kMaxFitOrder);
+  EXPECT_THAT(rejected(options, kMaxFitOrder + 1),
+              AllOf(HasSubstr("order " + std::to_string(kMaxFitOrder + 1)), HasSubstr("analytic"), HasSubstr(analytic)));
+  EXPECT_THAT(rejected(options, kMinFitOrder - 1), HasSubstr(analytic));
   options.jacobians = JacobianMode::kAutodiff;
-  EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(clean_input(), options); }),
-              AllOf(HasSubstr("order 3"), HasSubstr("autodiff"), HasSubstr("[4, 6]")));
-  options.order = 7;
-  EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(clean_input(), options); }),
-              AllOf(HasSubstr("order 7"), HasSubstr("autodiff"), HasSubstr("[4, 6]")));
+  const std::string autodiff = range(kMinAutodiffFitOrder, kMaxAutodiffFitOrder);
+  for (const int order : {kMinAutodiffFitOrder - 1, kMaxAutodiffFitOrder + 1}) {
+    EXPECT_THAT(rejected(options, order),
+                AllOf(HasSubstr("order " + std::to_string(order)), HasSubstr("autodiff"), HasSubstr(autodiff)));
+  }
 }
 
 TEST(FitterInput, InvalidOptionsAreNamed) {
@@ -207,7 +212,7 @@ TEST(FitterInput, InvalidOptionsAreNamed) {
     FitOptions o = base;
     o.order = 3;
     o.smoothness = SmoothnessPrior{.derivative = 3};
-    expect(o, "needs an order > 3");
+    if (is_fit_order(3)) expect(o, "needs an order > 3");  // else the order's range is named first
   }
   {
     FitOptions o = base;

@@ -84,8 +84,12 @@ void expect_pose_blocks_near(const PoseJac& jac, int m, const Mat36& v, const Ma
 
 template <class Int>
 class PoseJacobianTest : public ::testing::Test {};
+#ifdef LIESPLINE_TEST_FEWER_ORDERS  // the lowest and highest (tests/CMakeLists.txt)
+using Orders = ::testing::Types<std::integral_constant<int, 3>, std::integral_constant<int, 6>>;
+#else
 using Orders = ::testing::Types<std::integral_constant<int, 3>, std::integral_constant<int, 4>,
                                 std::integral_constant<int, 5>, std::integral_constant<int, 6>>;
+#endif
 TYPED_TEST_SUITE(PoseJacobianTest, Orders);
 
 // The split model's own blocks: rotation blocks against FD of the rotation control points

@@ -86,7 +86,11 @@ TYPED_TEST(PoseSplineKinematics, MatchFiniteDifferencesOfPositionAndRotation) {
 
 template <class C>
 class SplitSplineParts : public ::testing::Test {};
+#ifdef LIESPLINE_TEST_FEWER_ORDERS  // the lowest and highest (tests/CMakeLists.txt)
+using SplitConfigs = ::testing::Types<SplitConfig<3>, SplitConfig<6>>;
+#else
 using SplitConfigs = ::testing::Types<SplitConfig<3>, SplitConfig<4>, SplitConfig<5>, SplitConfig<6>>;
+#endif
 TYPED_TEST_SUITE(SplitSplineParts, SplitConfigs);
 
 TYPED_TEST(SplitSplineParts, EqualUniformSplinesOfEachPart) {

@@ -103,8 +103,12 @@ struct GroupOrder {
   using G = G_;
   static constexpr int K = K_;
 };
+#ifdef LIESPLINE_TEST_FEWER_ORDERS  // see PoseModels: the orders with the autodiff twin
+using GroupOrders = ::testing::Types<GroupOrder<SO3d, 5>, GroupOrder<SE3d, 5>, GroupOrder<R3d, 4>>;
+#else
 using GroupOrders = ::testing::Types<GroupOrder<SO3d, 4>, GroupOrder<SO3d, 5>, GroupOrder<SO3d, 6>, GroupOrder<SE3d, 4>,
                                      GroupOrder<SE3d, 5>, GroupOrder<SE3d, 6>, GroupOrder<R3d, 4>, GroupOrder<R3d, 6>>;
+#endif
 TYPED_TEST_SUITE(SplineResiduals, GroupOrders);
 
 // Every group and order against central differences; the dynamic autodiff twin at one order per

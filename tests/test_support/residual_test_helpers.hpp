@@ -29,8 +29,16 @@ void set_time_offset(Blocks& blocks, double tau) {
   blocks.values[Residual::kTimeOffsetBlock] = {tau};
 }
 
+// LIESPLINE_TEST_FEWER_ORDERS (CMake option of the same name; scripts/test sets it for the
+// sanitizer suite): the typed residual tests take each pose model at the one order that also has
+// the autodiff twin. The other orders are the same template code with another K; the Release suite
+// checks their numbers, while under the sanitizers each costs about a minute of compile time.
+#ifdef LIESPLINE_TEST_FEWER_ORDERS
+using PoseModels = ::testing::Types<SplitPoseModel<4>, SE3PoseModel<6>>;
+#else
 using PoseModels = ::testing::Types<SplitPoseModel<4>, SplitPoseModel<5>, SplitPoseModel<6>, SE3PoseModel<4>,
                                     SE3PoseModel<5>, SE3PoseModel<6>>;
+#endif
 
 /// Which residuals of the typed tests are also compared with an autodiff twin: every order is
 /// checked against central differences on the manifold, the twin at one order per pose model

@@ -93,9 +93,14 @@ struct Case {
   static constexpr int K = K_;
 };
 
+#ifdef LIESPLINE_TEST_FEWER_ORDERS  // the lowest and highest order per group (tests/CMakeLists.txt)
+using Cases = ::testing::Types<Case<SO3d, 2>, Case<SO3d, 8>, Case<SE3d, 3>, Case<SE3d, 6>, Case<Rnd<3>, 3>,
+                               Case<Rnd<2>, 5>>;
+#else
 using Cases = ::testing::Types<Case<SO3d, 2>, Case<SO3d, 3>, Case<SO3d, 4>, Case<SO3d, 5>, Case<SO3d, 6>,
                                Case<SO3d, 7>, Case<SO3d, 8>, Case<SE3d, 3>, Case<SE3d, 4>, Case<SE3d, 5>,
                                Case<SE3d, 6>, Case<Rnd<3>, 3>, Case<Rnd<3>, 4>, Case<Rnd<2>, 5>,
                                Case<Rnd<3>, 6>>;
+#endif
 
 }  // namespace liespline::test

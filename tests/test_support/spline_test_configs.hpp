@@ -51,10 +51,19 @@ using TestTypesOf =
     typename AsTestTypes<decltype(std::tuple_cat(std::declval<Tuples>()...))>::type;
 
 using R2d = Rnd<2>;
+#ifdef LIESPLINE_TEST_FEWER_ORDERS  // the lowest and highest order per group (tests/CMakeLists.txt)
+template <class G, int First, int Last>
+using OrderEnds = std::tuple<Config<G, First>, Config<G, Last>>;
+using LieConfigs = TestTypesOf<OrderEnds<SO3d, 2, 8>, OrderEnds<SE3d, 3, 6>>;
+using AllConfigs =
+    TestTypesOf<OrderEnds<SO3d, 2, 8>, OrderEnds<SE3d, 3, 6>, OrderEnds<R3d, 3, 6>, std::tuple<Config<R2d, 4>>>;
+using VectorConfigs = TestTypesOf<OrderEnds<R3d, 2, 6>, std::tuple<Config<R2d, 4>>>;
+#else
 using LieConfigs = TestTypesOf<OrderRange<SO3d, 2, 8>, OrderRange<SE3d, 3, 6>>;
 using AllConfigs = TestTypesOf<OrderRange<SO3d, 2, 8>, OrderRange<SE3d, 3, 6>,
                                OrderRange<R3d, 3, 6>, OrderRange<R2d, 3, 6>>;
 using VectorConfigs = TestTypesOf<OrderRange<R3d, 2, 6>, OrderRange<R2d, 3, 6>>;
+#endif
 
 // ---------------------------------------------------------------------------------------------
 // Random trajectories.
