@@ -270,8 +270,8 @@ TEST_F(Cli, InputErrorsExitOneWithAMessage) {
   const fs::path ok = save(UniformSpline<SO3d, 4>(kT0, kDt, random_rotations(rng, 8)), "so3.json");
   for (const std::string rate : {"0", "-3", "nan", "3e9"}) {
     const ToolRun r = run("eval '" + ok.string() + "' --rate " + rate);
-    EXPECT_EQ(r.status, 1) << rate;
-    EXPECT_NE(r.err.find("--rate"), std::string::npos) << r.err;
+    EXPECT_EQ(r.status, 2) << rate;  // a bad option value is a usage error
+    EXPECT_NE(r.err.find("--rate: " + rate), std::string::npos) << r.err;
     EXPECT_EQ(r.out, "");
   }
 }

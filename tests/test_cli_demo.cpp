@@ -139,11 +139,12 @@ TEST_F(Demo, BadOptionsAndAMissingPlotter) {
     EXPECT_EQ(r.status, status) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(fragment), std::string::npos) << args << "\nstderr: " << r.err << "\nlacks: " << fragment;
   };
-  expect_rejected("--duration 0", 1, "trajectory duration 0 s is invalid");
+  expect_rejected("--duration 0", 2, "--duration: 0 is invalid; it must be finite and > 0");
   expect_rejected("--trajectory car", 2, "car");
-  expect_rejected("--position-sigma 0", 1, "--position-sigma 0 is invalid");
-  expect_rejected("--knot-spacing -1", 1, "--knot-spacing -1 s is invalid");
-  expect_rejected("--threads 0", 1, "threads = 0 is invalid");
+  expect_rejected("--position-sigma 0", 2, "--position-sigma: 0 is invalid");
+  expect_rejected("--knot-spacing -1", 2, "--knot-spacing: -1 is invalid");
+  expect_rejected("--threads 0", 2, "--threads: 0 is invalid");
+  expect_rejected("--seed -1", 2, "--seed: -1 is invalid");
   // Without a working Python the figures fail with a hint, exit status 1.
   const std::string command = "LIESPLINE_PYTHON=/nonexistent/python3 " + quoted(fs::path(LIESPLINE_CLI_PATH)) +
                               " demo --duration 1 --plot " + quoted(dir_ / "q") + " >/dev/null 2>" + quoted(dir_ / "err");

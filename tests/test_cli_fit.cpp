@@ -16,6 +16,7 @@
 #include "liespline/io/spline_io.hpp"
 #include "liespline/io/tum.hpp"
 #include "liespline/optimisation/fit_choice_names.hpp"
+#include "liespline/optimisation/fit_orders.hpp"
 #include "liespline/spline/pose_kinematics.hpp"
 #include "test_support/cli_fixture.hpp"
 
@@ -231,7 +232,17 @@ TEST_F(Fit, TumFr1XyzPosesAloneEvaluateBackToTheGroundTruth) {
 TEST_F(Fit, ProgressLinesOnlyOnATerminalAndQuietSilencesEverything) {
   const ToolRun sim = run("simulate --quiet --trajectory handheld --duration 2 --out-dir " + quoted(dir_ / "s"));
   ASSERT_EQ(sim.status, 0) << sim.err;
-  const std::string args = "fit --poses " + quoted(dir_ / "s" / "poses_tum.txt") + " --out " + quoted(dir_ / "o.json");
+  const std::string poses = "fit --poses " + quoted(dir_ / "s" / "poses_tum.txt") + " --out " + quoted(dir_ / "o.json");
+  // A fit far from its noise model warns on stderr, with --quiet too: fit's default σ (10 mm,
+  // 10 mrad) is ten times simulate's noise (1 mm, 1 mrad).
+  const ToolRun pessimistic = run(poses + " --quiet");
+  EXPECT_EQ(pessimistic.status, 0);
+  EXPECT_EQ(pessimistic.out, "");
+  EXPECT_EQ(pessimistic.err.find("liespline fit: warning: position: residual RMS 0."), 0u) << pessimistic.err;
+  EXPECT_NE(pessimistic.err.find("liespline fit: warning: rotation: residual RMS 0."), std::string::npos);
+  EXPECT_NE(pessimistic.err.find("σ is too large for these data"), std::string::npos) << pessimistic.err;
+  // With the simulated noise there is nothing to warn about.
+  const std::string args = poses + " --position-sigma 0.001 --rotation-sigma 0.001";
   const ToolRun piped = run(args);
   ASSERT_EQ(piped.status, 0) << piped.err;
   EXPECT_EQ(piped.err, "");  // stderr is a file here: no progress lines
@@ -401,15 +412,22 @@ TEST_F(Fit, BadOptions) {
   expect_rejected("--csv-time-unit s", 2, "--pose-format csv");
   expect_rejected("--csv-columns x,y,z,a,b,c,d", 2, "--pose-format csv");
   expect_rejected("--pose-format csv --csv-time-unit ms", 2, "ms");
-  expect_rejected("--order 12", 1, "spline order 12 is not supported");
-  expect_rejected("--order 8 --jacobians autodiff", 1, "supported orders are [4, 6]");
-  expect_rejected("--knot-spacing 0", 1, "--knot-spacing 0 s is invalid");
-  expect_rejected("--knot-spacing -0.1", 1, "--knot-spacing -0.1 s is invalid");
-  expect_rejected("--threads 0", 1, "threads = 0 is invalid");
-  expect_rejected("--max-iterations 0", 1, "max_iterations = 0 is invalid");
-  expect_rejected("--position-sigma 0", 1, "position_sigma_m = 0 is invalid");
-  expect_rejected("--duration 0", 1, "--duration 0 s is invalid");
-  expect_rejected("--from -1", 1, "--from -1 s is invalid");
+  // Option values out of range are usage errors (status 2), named before any file is read.
+  expect_rejected("--order 12", 2, "--order: 12 is invalid; it must be in [" + std::to_string(kMinFitOrder) + ", " +
+                                       std::to_string(kMaxFitOrder) + "]");
+  expect_rejected("--order " + std::to_string(kMaxAutodiffFitOrder + 1) + " --jacobians autodiff", 2,
+                  "supported orders are [" + std::to_string(kMinAutodiffFitOrder) + ", " +
+                      std::to_string(kMaxAutodiffFitOrder) + "]");
+  expect_rejected("--knot-spacing 0", 2, "--knot-spacing: 0 is invalid; it must be finite and > 0");
+  expect_rejected("--knot-spacing -0.1", 2, "--knot-spacing: -0.1 is invalid");
+  expect_rejected("--threads 0", 2, "--threads: 0 is invalid; it must be in [1, 1024]");
+  expect_rejected("--max-iterations 0", 2, "--max-iterations: 0 is invalid");
+  expect_rejected("--position-sigma 0", 2, "--position-sigma: 0 is invalid");
+  expect_rejected("--rotation-sigma nan", 2, "--rotation-sigma: nan is invalid");
+  expect_rejected("--loss-scale -1", 2, "--loss-scale: -1 is invalid");
+  expect_rejected("--imu-noise-scale 1,0", 2, "--imu-noise-scale: 0 is invalid");
+  expect_rejected("--duration 0", 2, "--duration: 0 is invalid");
+  expect_rejected("--from -1", 2, "--from: -1 is invalid; it must be finite and >= 0");
   expect_rejected("--from 100", 1, "0 poses in the window");
   EXPECT_EQ(run("fit --out x.json").status, 2);  // no --poses
   const ToolRun help = run("fit --help");

@@ -246,12 +246,14 @@ TEST_F(Simulate, BadInputsAndOptions) {
   const fs::path negative = file("neg.yaml", "rate_hz: 200\ngyroscope_noise_density: -1\ngyroscope_random_walk: 1\n"
                                              "accelerometer_noise_density: 1\naccelerometer_random_walk: 1\n");
   expect_error("--imu-noise " + quoted(negative), 1, "neg.yaml:2:");
-  expect_error("--imu-rate 0", 1, "IMU rate = 0 Hz is invalid");
-  expect_error("--pose-rate nan", 1, "pose rate = nan Hz is invalid");
-  expect_error("--position-sigma -1", 1, "position sigma = -1 is invalid");
-  expect_error("--rotation-sigma inf", 1, "rotation sigma = inf is invalid");
-  expect_error("--duration 0", 1, "trajectory duration 0 s is invalid");
-  expect_error("--truth-knot-spacing -0.1", 1, "--truth-knot-spacing -0.1 s is invalid");
+  // Option values out of range are usage errors (status 2).
+  expect_error("--imu-rate 0", 2, "--imu-rate: 0 is invalid; it must be finite and > 0");
+  expect_error("--pose-rate nan", 2, "--pose-rate: nan is invalid");
+  expect_error("--position-sigma -1", 2, "--position-sigma: -1 is invalid; it must be finite and >= 0");
+  expect_error("--rotation-sigma inf", 2, "--rotation-sigma: inf is invalid");
+  expect_error("--duration 0", 2, "--duration: 0 is invalid");
+  expect_error("--truth-knot-spacing -0.1", 2, "--truth-knot-spacing: -0.1 is invalid");
+  expect_error("--seed -1", 2, "--seed: -1 is invalid");
   expect_error("--gravity 0,0,nan", 1, "--gravity 0,0,nan is invalid");
   expect_error("--spline " + quoted(examples("so3_handheld.json")), 1,
                "simulating an IMU needs a pose spline (group SE3 or R3xSO3); this one is SO3");

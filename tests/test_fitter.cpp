@@ -29,9 +29,11 @@
 #include <iostream>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "liespline/basis/basis_coefficients.hpp"
+#include "liespline/optimisation/fit_orders.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
 #include "liespline/spline/pose_kinematics.hpp"
 #include "liespline/spline/split_spline.hpp"
@@ -208,11 +210,22 @@ void recovers_truth(TrajectoryModel model) {
     for (int a = 0; a < 3; ++a) {
       EXPECT_GT(s.rms[a], 0.8 * sigma) << s.sensor << " axis " << a;
       EXPECT_LT(s.rms[a], 1.2 * sigma) << s.sensor << " axis " << a;
+      EXPECT_DOUBLE_EQ(s.sigma[a], sigma) << s.sensor;
+      EXPECT_NEAR(s.normalised_rms[a], s.rms[a] / sigma, 1e-12) << s.sensor;
+      // White noise: the estimate is 0 ± 1/√count, and the fit, which takes about (knots per
+      // second)/(rate) of each residual's variance (≤ 0.1 here), correlates neighbours about as much.
+      EXPECT_LT(std::abs(s.lag1_correlation[a]), 0.1 + 4.0 / std::sqrt(static_cast<double>(s.count)))
+          << s.sensor << " axis " << a;
     }
+    EXPECT_LT(s.outlier_fraction, 0.01) << s.sensor;  // Gaussian: 6e-7 per component beyond 5σ
   }
+  EXPECT_TRUE(r.warnings.empty()) << format_report(r);
 }
 
 TEST_P(SimulatedFit, RecoversControlPointsBiasesAndGravityWithinFiveSigma) {
+  if (!is_fit_order(GetParam().order)) {
+    GTEST_SKIP() << "order " << GetParam().order << " is not compiled in this build (LIESPLINE_FIT_ORDERS)";
+  }
   switch (GetParam().order) {
     case 4: return recovers_truth<4>(GetParam().model);
     case 5: return recovers_truth<5>(GetParam().model);
@@ -297,53 +310,59 @@ TEST(SimulatedFit, AnalyticAndAutodiffReachTheSameFinalCost) {
 // same estimates (control points to 1e-6 of the pose noise, biases to 1e-3 of their spread), for
 // both pose models, with random-walk bias splines
 // (bias runs split the IMU blocks inside a knot interval) and with a Huber loss, which the segment
-// blocks apply per sample.
-TEST(SimulatedFit, PerSegmentBlocksSolveThePerMeasurementProblem) {
-  for (TrajectoryModel model : {TrajectoryModel::kSplit, TrajectoryModel::kSE3}) {
-    for (RobustLoss loss : {RobustLoss::kNone, RobustLoss::kHuber}) {
-      SCOPED_TRACE(std::string(model == TrajectoryModel::kSE3 ? "SE(3)" : "split") +
-                   (loss == RobustLoss::kHuber ? ", Huber" : ", no loss"));
-      std::mt19937 rng(17);
-      const Truth truth = random_truth(9, rng);
-      const FitInput input = simulate<4>(truth, model == TrajectoryModel::kSE3, true, rng);
-      FitOptions options = small_problem_options(model, JacobianMode::kAnalytic);
-      options.imu->bias_model = BiasModel::kRandomWalkSpline;
-      options.imu->bias_knot_spacing_ns = 150'000'000;  // not a multiple of the 0.1 s knots
-      options.loss = loss;
-      options.loss_scale = 1.0;  // in σ: the noise puts ~16 % of the samples past it
-      options.residual_blocks = ResidualBlocks::kPerMeasurement;
-      const FitResult per_measurement = fit_trajectory(input, options);
-      options.residual_blocks = ResidualBlocks::kPerSegment;
-      const FitResult per_segment = fit_trajectory(input, options);
-      ASSERT_TRUE(per_measurement.report.converged && per_segment.report.converged);
-      EXPECT_DOUBLE_EQ(per_segment.report.initial_cost, per_measurement.report.initial_cost);
-      EXPECT_NEAR(per_segment.report.final_cost, per_measurement.report.final_cost,
-                  1e-6 * per_measurement.report.final_cost);
-      // Fewer Ceres blocks: ~10 IMU samples and 10 poses per 0.1 s knot interval.
-      EXPECT_LT(3 * per_segment.report.num_residual_blocks, per_measurement.report.num_residual_blocks);
-      const auto& a = per_segment.spline.control_points;
-      const auto& b = per_measurement.spline.control_points;
-      ASSERT_EQ(a.size(), b.size());
-      for (std::size_t m = 0; m < a.size(); ++m)
-        EXPECT_LT((a[m] - b[m]).cwiseAbs().maxCoeff(), 1e-6 * kPoseSigmaP) << "control point " << m;
-      // The biases to 1e-3 of their statistical spread (σ_bg ≈ 1.2e-4 rad/s, σ_ba ≈ 3.6e-3 m/s², see
-      // the top): the accelerometer bias and the gravity tilt share a flat valley of the cost, where
-      // both solves stop at the function tolerance a few 1e-7 m/s² apart.
-      EXPECT_LT((*per_segment.report.gyroscope_bias - *per_measurement.report.gyroscope_bias).norm(), 1e-3 * 1.2e-4);
-      EXPECT_LT((*per_segment.report.accelerometer_bias - *per_measurement.report.accelerometer_bias).norm(),
-                1e-3 * 3.6e-3);
-      // The report's residual RMS comes from the same errors.
-      ASSERT_EQ(per_segment.report.residual_rms.size(), per_measurement.report.residual_rms.size());
-      for (std::size_t i = 0; i < per_segment.report.residual_rms.size(); ++i) {
-        const auto& x = per_segment.report.residual_rms[i];
-        const auto& y = per_measurement.report.residual_rms[i];
-        EXPECT_EQ(x.sensor, y.sensor);
-        EXPECT_EQ(x.count, y.count);
-        EXPECT_LT((x.rms - y.rms).cwiseAbs().maxCoeff(), 1e-6 * y.rms.maxCoeff()) << x.sensor;
-      }
-    }
+// blocks apply per sample. One test per model and loss, so that they run in parallel (under the
+// sanitizers each takes ~20 s).
+class BlockGrouping : public ::testing::TestWithParam<std::tuple<TrajectoryModel, RobustLoss>> {};
+
+TEST_P(BlockGrouping, PerSegmentBlocksSolveThePerMeasurementProblem) {
+  const auto [model, loss] = GetParam();
+  std::mt19937 rng(17);
+  const Truth truth = random_truth(9, rng);
+  const FitInput input = simulate<4>(truth, model == TrajectoryModel::kSE3, true, rng);
+  FitOptions options = small_problem_options(model, JacobianMode::kAnalytic);
+  options.imu->bias_model = BiasModel::kRandomWalkSpline;
+  options.imu->bias_knot_spacing_ns = 150'000'000;  // not a multiple of the 0.1 s knots
+  options.loss = loss;
+  options.loss_scale = 1.0;  // in σ: the noise puts ~16 % of the samples past it
+  options.residual_blocks = ResidualBlocks::kPerMeasurement;
+  const FitResult per_measurement = fit_trajectory(input, options);
+  options.residual_blocks = ResidualBlocks::kPerSegment;
+  const FitResult per_segment = fit_trajectory(input, options);
+  ASSERT_TRUE(per_measurement.report.converged && per_segment.report.converged);
+  EXPECT_DOUBLE_EQ(per_segment.report.initial_cost, per_measurement.report.initial_cost);
+  EXPECT_NEAR(per_segment.report.final_cost, per_measurement.report.final_cost,
+              1e-6 * per_measurement.report.final_cost);
+  // Fewer Ceres blocks: ~10 IMU samples and 10 poses per 0.1 s knot interval.
+  EXPECT_LT(3 * per_segment.report.num_residual_blocks, per_measurement.report.num_residual_blocks);
+  const auto& a = per_segment.spline.control_points;
+  const auto& b = per_measurement.spline.control_points;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t m = 0; m < a.size(); ++m)
+    EXPECT_LT((a[m] - b[m]).cwiseAbs().maxCoeff(), 1e-6 * kPoseSigmaP) << "control point " << m;
+  // The biases to 1e-3 of their statistical spread (σ_bg ≈ 1.2e-4 rad/s, σ_ba ≈ 3.6e-3 m/s², see
+  // the top): the accelerometer bias and the gravity tilt share a flat valley of the cost, where
+  // both solves stop at the function tolerance a few 1e-7 m/s² apart.
+  EXPECT_LT((*per_segment.report.gyroscope_bias - *per_measurement.report.gyroscope_bias).norm(), 1e-3 * 1.2e-4);
+  EXPECT_LT((*per_segment.report.accelerometer_bias - *per_measurement.report.accelerometer_bias).norm(),
+            1e-3 * 3.6e-3);
+  // The report's residual RMS comes from the same errors.
+  ASSERT_EQ(per_segment.report.residual_rms.size(), per_measurement.report.residual_rms.size());
+  for (std::size_t i = 0; i < per_segment.report.residual_rms.size(); ++i) {
+    const auto& x = per_segment.report.residual_rms[i];
+    const auto& y = per_measurement.report.residual_rms[i];
+    EXPECT_EQ(x.sensor, y.sensor);
+    EXPECT_EQ(x.count, y.count);
+    EXPECT_LT((x.rms - y.rms).cwiseAbs().maxCoeff(), 1e-6 * y.rms.maxCoeff()) << x.sensor;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(SimulatedFit, BlockGrouping,
+                         ::testing::Combine(::testing::Values(TrajectoryModel::kSplit, TrajectoryModel::kSE3),
+                                            ::testing::Values(RobustLoss::kNone, RobustLoss::kHuber)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) == TrajectoryModel::kSE3 ? "SE3" : "Split") +
+                                  (std::get<1>(info.param) == RobustLoss::kHuber ? "Huber" : "NoLoss");
+                         });
 
 // The IMU clock runs τ behind the trajectory's (a sample stamped t was taken at t + τ) and the IMU
 // is rotated against the body: both are recovered. τ = 7 ms moves ~7 % of the samples across a
@@ -412,6 +431,60 @@ TEST(SimulatedFit, RandomWalkBiasSplineFollowsAConstantBias) {
     EXPECT_LT((b - kAccelBias).cwiseAbs().maxCoeff(), 2.0 * 5.0 * 3.6e-3) << b.transpose();
   }
   EXPECT_LT((*r.gyroscope_bias - kGyroBias).cwiseAbs().maxCoeff(), 5.0 * 1.2e-4);
+}
+
+// A fit far from its noise model says so, with the likely cause: the rules of
+// noise_model_warnings on constructed statistics, then a real case (knots too coarse).
+SensorResidualRms statistics(double normalised, double lag1, double outliers) {
+  SensorResidualRms s{"position", "m", 1000};
+  s.sigma = Eigen::Vector3d::Constant(0.001);
+  s.normalised_rms = Eigen::Vector3d(1.0, normalised, 1.0);
+  s.rms = 0.001 * s.normalised_rms;
+  s.lag1_correlation = Eigen::Vector3d(0.0, lag1, 0.0);
+  s.outlier_fraction = outliers;
+  return s;
+}
+
+TEST(NoiseModelWarnings, NameTheLikelyCause) {
+  EXPECT_TRUE(noise_model_warnings({statistics(1.0, 0.0, 0.0), statistics(2.9, 0.9, 0.005)}).empty());
+  const auto only = [](const SensorResidualRms& s) {
+    const auto w = noise_model_warnings({s});
+    return w.size() == 1 ? w.front().message : "(" + std::to_string(w.size()) + " warnings)";
+  };
+  const std::string coarse = only(statistics(12.0, 0.95, 0.2));
+  EXPECT_NE(coarse.find("position: residual RMS 12.00σ on y"), std::string::npos) << coarse;
+  EXPECT_NE(coarse.find("correlated in time (lag-1 correlation 0.95)"), std::string::npos) << coarse;
+  EXPECT_NE(coarse.find("smaller knot spacing"), std::string::npos) << coarse;
+  EXPECT_NE(coarse.find("time offset"), std::string::npos) << coarse;
+  const std::string outliers = only(statistics(4.0, 0.1, 0.02));
+  EXPECT_NE(outliers.find("2.0% of the measurements lie beyond 5σ: outliers"), std::string::npos) << outliers;
+  const std::string understated = only(statistics(3.5, 0.1, 0.0));
+  EXPECT_NE(understated.find("white but larger than the stated noise"), std::string::npos) << understated;
+  const std::string overstated = only(statistics(0.2, 0.0, 0.0));
+  EXPECT_NE(overstated.find("residual RMS 0.20σ on y"), std::string::npos) << overstated;
+  EXPECT_NE(overstated.find("σ is too large"), std::string::npos) << overstated;
+}
+
+// Knots four times coarser than the simulated motion's: the position residual is the motion the
+// spline cannot follow, far above the 2 mm noise and correlated from one pose to the next.
+TEST(NoiseModelWarnings, CoarseKnotsAreNamed) {
+  std::mt19937 rng(77);
+  const Truth truth = random_truth(24, rng);  // 2 s of motion on 0.1 s knots
+  const FitInput input = simulate<4>(truth, false, false, rng);
+  FitOptions options;
+  options.order = 4;
+  options.knot_spacing_ns = 4 * kDt;
+  options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
+  const FitReport r = fit_trajectory(input, options).report;  // (the coarse fit need not converge in 50 iterations)
+  ASSERT_EQ(r.warnings.size(), 2u) << format_report(r);
+  for (const FitWarning& w : r.warnings) {
+    EXPECT_TRUE(w.sensor == "position" || w.sensor == "rotation") << w.sensor;
+    EXPECT_NE(w.message.find("correlated in time"), std::string::npos) << w.message;
+  }
+  EXPECT_NE(format_report(r).find("warning: position: residual RMS"), std::string::npos) << format_report(r);
+  // With the simulated knots the same data fit their noise.
+  options.knot_spacing_ns = kDt;
+  EXPECT_TRUE(fit_trajectory(input, options).report.warnings.empty());
 }
 
 }  // namespace

@@ -157,11 +157,20 @@ class SolveTimes:
     other_s: float
 
 class SensorResidualRms:
-    """Unweighted residual RMS of one sensor, per axis. Read-only attributes."""
+    """The residuals of one sensor per axis against its noise model. Read-only attributes."""
     sensor: str
     unit: str
     count: int
     rms: FloatArray
+    sigma: FloatArray
+    normalised_rms: FloatArray
+    lag1_correlation: FloatArray
+    outlier_fraction: float
+
+class FitWarning:
+    """A sensor far from its noise model, with the likely cause. Read-only attributes."""
+    sensor: str
+    message: str
 
 class FitReport:
     """The report of fit_trajectory: C++ FitReport's fields and the bias splines. Vectors are (3,)
@@ -176,6 +185,7 @@ class FitReport:
     termination: str
     converged: bool
     residual_rms: list[SensorResidualRms]
+    warnings: list[FitWarning]
     gyroscope_bias: Optional[FloatArray]
     accelerometer_bias: Optional[FloatArray]
     gravity: Optional[FloatArray]

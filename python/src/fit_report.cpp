@@ -73,12 +73,27 @@ void bind_fit_report(py::module_& m) {
       .def("__repr__", [](const SolveTimes& t) { return repr_of(t); });
 
   py::class_<SensorResidualRms>(m, "SensorResidualRms",
-                                "Unweighted residual RMS of one sensor per axis, over `count` measurements.")
+                                "The residuals of one sensor per axis, over `count` measurements, against its "
+                                "noise model (C++ SensorResidualRms).")
       .def_readonly("sensor", &SensorResidualRms::sensor, "'position', 'rotation', 'gyroscope' or 'accelerometer'")
       .def_readonly("unit", &SensorResidualRms::unit, "'m', 'rad', 'rad/s' or 'm/s^2'")
       .def_readonly("count", &SensorResidualRms::count)
-      .def_property_readonly("rms", [](const SensorResidualRms& s) { return array_of(s.rms); }, "(3,) float64")
+      .def_property_readonly("rms", [](const SensorResidualRms& s) { return array_of(s.rms); },
+                             "(3,) float64, residual RMS [unit]")
+      .def_property_readonly("sigma", [](const SensorResidualRms& s) { return array_of(s.sigma); },
+                             "(3,) float64, the noise model's sigma of one measurement [unit]")
+      .def_property_readonly("normalised_rms", [](const SensorResidualRms& s) { return array_of(s.normalised_rms); },
+                             "(3,) float64, rms / sigma: near 1 when the data follow the noise model")
+      .def_property_readonly("lag1_correlation",
+                             [](const SensorResidualRms& s) { return array_of(s.lag1_correlation); },
+                             "(3,) float64, of consecutive residuals: near 0 for white noise")
+      .def_readonly("outlier_fraction", &SensorResidualRms::outlier_fraction, "share beyond 5 sigma")
       .def("__repr__", [](const SensorResidualRms& s) { return repr_of(s); });
+
+  py::class_<FitWarning>(m, "FitWarning", "A sensor far from its noise model, with the likely cause.")
+      .def_readonly("sensor", &FitWarning::sensor)
+      .def_readonly("message", &FitWarning::message)
+      .def("__repr__", [](const FitWarning& w) { return "FitWarning(sensor='" + w.sensor + "', message='" + w.message + "')"; });
 
   py::class_<PythonFitReport>(m, "FitReport",
                               "The report of fit_trajectory: the fields of C++ FitReport (trajectory_fitter.hpp) "
@@ -95,6 +110,8 @@ void bind_fit_report(py::module_& m) {
       .def_readonly("converged", &FitReport::converged)
       .def_property_readonly("residual_rms", [](const PythonFitReport& r) { return r.residual_rms; },
                              "list of SensorResidualRms, one per sensor used")
+      .def_property_readonly("warnings", [](const PythonFitReport& r) { return r.warnings; },
+                             "list of FitWarning: sensors far from their noise model (empty when all fit)")
       .def_property_readonly("gyroscope_bias", [](const PythonFitReport& r) { return optional_array(r.gyroscope_bias); },
                              "[rad/s], IMU frame (the bias spline's time average); None without the gyroscope")
       .def_property_readonly("accelerometer_bias",

@@ -4,12 +4,62 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "liespline/optimisation/trajectory_fitter.hpp"
 
 namespace liespline {
+namespace {
+
+std::string fixed(double value, int digits) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(digits);
+  out << value;
+  return out.str();
+}
+
+const char* axis_name(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
+
+}  // namespace
+
+std::vector<FitWarning> noise_model_warnings(const std::vector<SensorResidualRms>& residuals) {
+  std::vector<FitWarning> warnings;
+  for (const SensorResidualRms& s : residuals) {
+    if (s.count == 0) continue;
+    int worst = 0;
+    s.normalised_rms.maxCoeff(&worst);
+    int best = 0;
+    s.normalised_rms.minCoeff(&best);
+    const std::string level = [&](int a) {
+      return "residual RMS " + fixed(s.normalised_rms[a], 2) + "σ on " + axis_name(a) + " (σ = " +
+             fixed(s.sigma[a], 6) + " " + s.unit + ")";
+    }(s.normalised_rms[worst] > kNoiseModelFactor ? worst : best);
+    std::string cause;
+    if (s.normalised_rms[worst] > kNoiseModelFactor) {
+      if (s.lag1_correlation[worst] > 0.5) {
+        cause = "the residuals are correlated in time (lag-1 correlation " + fixed(s.lag1_correlation[worst], 2) +
+                "), a systematic error: the spline cannot follow the motion (knots too coarse: a smaller knot "
+                "spacing), a time offset between the sensors (estimate it), or an unmodelled bias";
+      } else if (s.outlier_fraction > 0.01) {
+        cause = fixed(100.0 * s.outlier_fraction, 1) + "% of the measurements lie beyond " + fixed(kOutlierSigmas, 0) +
+                "σ: outliers (a robust loss, Huber or Cauchy, limits their weight)";
+      } else {
+        cause = "the residuals are white but larger than the stated noise: σ is too small for these data (a "
+                "larger σ for this sensor, or estimate the noise)";
+      }
+    } else if (s.normalised_rms[best] < 1.0 / kNoiseModelFactor) {
+      cause = "σ is too large for these data, and this sensor gets less weight than its data deserve (a "
+              "smaller σ, or estimate the noise)";
+    } else {
+      continue;
+    }
+    warnings.push_back({s.sensor, s.sensor + ": " + level + ", far from its noise model: " + cause});
+  }
+  return warnings;
+}
 
 std::string format_report(const FitReport& r) {
   std::ostringstream out;
@@ -26,7 +76,13 @@ std::string format_report(const FitReport& r) {
   for (const SensorResidualRms& s : r.residual_rms) {
     out << "rms " << s.sensor << " [" << s.unit << "]: " << s.rms.x() << " " << s.rms.y() << " " << s.rms.z()
         << " (" << s.count << " measurements)\n";
+    if (s.count == 0) continue;
+    out << "  " << s.sensor << " vs noise (sigma " << s.sigma.x() << " " << s.unit << "): rms/sigma "
+        << s.normalised_rms.x() << " " << s.normalised_rms.y() << " " << s.normalised_rms.z()
+        << ", lag-1 correlation " << s.lag1_correlation.x() << " " << s.lag1_correlation.y() << " "
+        << s.lag1_correlation.z() << ", beyond " << kOutlierSigmas << " sigma " << 100.0 * s.outlier_fraction << "%\n";
   }
+  for (const FitWarning& w : r.warnings) out << "warning: " << w.message << "\n";
   const auto vec = [&](const char* name, const std::optional<Eigen::Vector3d>& v, const char* unit) {
     if (v) out << name << " [" << unit << "]: " << v->x() << " " << v->y() << " " << v->z() << "\n";
   };
@@ -51,8 +107,12 @@ std::string report_to_json(const FitReport& r) {
   const auto optional_vec = [&](const std::optional<Eigen::Vector3d>& v) { return v ? vec(*v) : json(nullptr); };
   json rms = json::array();
   for (const SensorResidualRms& s : r.residual_rms) {
-    rms.push_back({{"sensor", s.sensor}, {"unit", s.unit}, {"count", s.count}, {"rms", vec(s.rms)}});
+    rms.push_back({{"sensor", s.sensor}, {"unit", s.unit}, {"count", s.count}, {"rms", vec(s.rms)},
+                   {"sigma", vec(s.sigma)}, {"normalised_rms", vec(s.normalised_rms)},
+                   {"lag1_correlation", vec(s.lag1_correlation)}, {"outlier_fraction", s.outlier_fraction}});
   }
+  json warnings = json::array();
+  for (const FitWarning& w : r.warnings) warnings.push_back({{"sensor", w.sensor}, {"message", w.message}});
   json imu_to_body = nullptr;
   if (r.imu_to_body) {
     const Eigen::Vector4d q = r.imu_to_body->parameters();
@@ -66,7 +126,7 @@ std::string report_to_json(const FitReport& r) {
         {"linear_solver_s", t.linear_solver_s}, {"other_s", t.other_s}}},
       {"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
       {"termination", r.termination}, {"converged", r.converged},
-      {"residual_rms", rms},
+      {"residual_rms", rms}, {"warnings", warnings},
       {"gyroscope_bias", optional_vec(r.gyroscope_bias)}, {"accelerometer_bias", optional_vec(r.accelerometer_bias)},
       {"gravity", optional_vec(r.gravity)},
       {"imu_time_offset_s", r.imu_time_offset_s ? json(*r.imu_time_offset_s) : json(nullptr)},

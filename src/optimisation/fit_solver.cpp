@@ -102,6 +102,7 @@ FitResult run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOptions
   report.duplicate_imu = prepared.duplicate_imu;
   report.imu_outside_time_offset_margin = prepared.imu_outside_time_offset_margin;
   fit.finish(result);
+  report.warnings = noise_model_warnings(report.residual_rms);
   return result;
 }
 

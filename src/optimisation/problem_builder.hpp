@@ -22,6 +22,7 @@
 #include "liespline/optimisation/sqrt_information.hpp"
 #include "liespline/spline/split_spline.hpp"
 #include "liespline/spline/uniform_spline.hpp"
+#include "residual_statistics.hpp"
 #include "residual_stream.hpp"
 #include "trajectory_models.hpp"
 
@@ -202,27 +203,26 @@ class ProblemBuilder final : public FitProblem {
 
   void report_pose_rms(FitReport& report) const {
     if (in_.poses.empty()) return;
-    Eigen::Vector3d sum_p = Eigen::Vector3d::Zero(), sum_r = Eigen::Vector3d::Zero();
+    const double sigma_p = options_.pose_noise.position_sigma_m, sigma_r = options_.pose_noise.rotation_sigma_rad;
+    ResidualStatistics position, rotation;
     const auto spline = trajectory_.spline(in_.grid);
     for (const PoseSample& pose : in_.poses) {
       const auto k = pose_kinematics<kValue>(spline, pose.t_ns);
-      sum_r += (pose.rotation.inverse() * k.rotation).log().cwiseAbs2();
-      sum_p += (k.position - pose.position).cwiseAbs2();
+      rotation.add((pose.rotation.inverse() * k.rotation).log() / sigma_r);
+      position.add((k.position - pose.position) / sigma_p);
     }
-    const auto n = static_cast<double>(in_.poses.size());
     if (options_.use_pose_position && Trajectory<K>::kHasPosition)
-      report.residual_rms.push_back({"position", "m", in_.poses.size(), (sum_p / n).cwiseSqrt()});
-    if (options_.use_pose_rotation)
-      report.residual_rms.push_back({"rotation", "rad", in_.poses.size(), (sum_r / n).cwiseSqrt()});
+      report.residual_rms.push_back(position.result("position", "m", sigma_p));
+    if (options_.use_pose_rotation) report.residual_rms.push_back(rotation.result("rotation", "rad", sigma_r));
   }
 
   template <class Stream>
   void report_imu_rms(const Stream& stream, const char* sensor, const char* unit, double density,
                       FitReport& report) const {
     if (stream.empty()) return;
-    const double sigma = discrete_sigma(density, options_.imu->noise.rate_hz);  // e = σ·r (isotropic W)
-    const auto n = static_cast<double>(stream.size());
-    report.residual_rms.push_back({sensor, unit, stream.size(), (sigma * sigma * stream.sum_of_squares() / n).cwiseSqrt()});
+    ResidualStatistics statistics;
+    stream.for_each_residual([&](const Eigen::Vector3d& r) { statistics.add(r); });  // r = e/σ (isotropic W)
+    report.residual_rms.push_back(statistics.result(sensor, unit, discrete_sigma(density, options_.imu->noise.rate_hz)));
   }
 
   const PreparedFit& in_;

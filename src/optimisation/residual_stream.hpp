@@ -76,16 +76,17 @@ class ResidualStream {
     for (const Run& run : runs_) blocks.add(problem, run.residuals, run.blocks, loss);
   }
 
-  /// Σ r² per component over the stream at the current parameters (weighted, without the loss).
-  Eigen::Matrix<double, kRows, 1> sum_of_squares() const {
-    Eigen::Matrix<double, kRows, 1> sum = Eigen::Matrix<double, kRows, 1>::Zero(), r;
+  /// Calls visit(r) for each residual r (Eigen vector, weighted, without the loss) at the current
+  /// parameters, in the order they were added.
+  template <class Visit>
+  void for_each_residual(Visit&& visit) const {
+    Eigen::Matrix<double, kRows, 1> r;
     for (const Run& run : runs_) {
       for (const Residual& residual : run.residuals) {
         residual(run.blocks.data(), r.data());
-        sum += r.cwiseAbs2();
+        visit(std::as_const(r));
       }
     }
-    return sum;
   }
 
  private:

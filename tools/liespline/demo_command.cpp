@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -29,6 +30,7 @@
 #include "plot_script.hpp"
 #include "sample_csv.hpp"
 #include "simulation_scenario.hpp"
+#include "number_checks.hpp"
 #include "subcommands.hpp"
 #include "vector_option.hpp"
 
@@ -361,18 +363,31 @@ void add_demo_command(CLI::App& app) {
                    "simulated motion: handheld (walking a loop in a motion-capture room) or drone (figure of eight)")
       ->check(CLI::IsMember({"handheld", "drone"}))
       ->capture_default_str();
-  demo->add_option("--duration", o->duration_s, "length of the simulated run [s]")->capture_default_str();
-  demo->add_option("--seed", o->seed, "seed of the motion and of every noise stream")->capture_default_str();
-  demo->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing of the fitted spline [s]")->capture_default_str();
+  demo->add_option("--duration", o->duration_s, "length of the simulated run [s]")
+      ->check(positive_number())
+      ->capture_default_str();
+  demo->add_option("--seed", o->seed, "seed of the motion and of every noise stream")
+      ->check(integer_in(0, std::numeric_limits<long long>::max()))
+      ->capture_default_str();
+  demo->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing of the fitted spline [s]")
+      ->check(positive_number())
+      ->capture_default_str();
   demo->add_option("--truth-knot-spacing", o->truth_knot_spacing_s,
                    "knot spacing of the ground-truth spline [s] (default: --knot-spacing, so the truth lies in the "
-                   "fitted model and the errors measure the noise alone)");
-  demo->add_option("--pose-rate", o->pose_rate_hz, "motion-capture rate [Hz]")->capture_default_str();
+                   "fitted model and the errors measure the noise alone)")
+      ->check(positive_number());
+  demo->add_option("--pose-rate", o->pose_rate_hz, "motion-capture rate [Hz]")
+      ->check(positive_number())
+      ->capture_default_str();
   demo->add_option("--position-sigma", o->position_sigma_m, "motion-capture position noise per axis [m]")
+      ->check(positive_number())
       ->capture_default_str();
   demo->add_option("--rotation-sigma", o->rotation_sigma_rad, "motion-capture rotation noise per axis [rad]")
+      ->check(positive_number())
       ->capture_default_str();
-  demo->add_option("--threads", o->threads, "Ceres threads (both fits)")->capture_default_str();
+  demo->add_option("--threads", o->threads, "Ceres threads (both fits)")
+      ->check(integer_in(1, 1024))
+      ->capture_default_str();
   demo->add_option("--plot", o->plot_dir,
                    "write PNG figures (gyroscope, accelerometer, position, residuals) and their CSV data to DIR, "
                    "drawn by /usr/bin/python3 with matplotlib");

@@ -11,6 +11,7 @@
 
 #include "liespline/io/tum.hpp"
 #include "loaded_spline.hpp"
+#include "number_checks.hpp"
 #include "output_file.hpp"
 #include "sample_times.hpp"
 #include "subcommands.hpp"
@@ -113,7 +114,8 @@ void add_eval_command(CLI::App& app) {
                        "non-integer, unsorted or duplicate lines are errors naming FILE:LINE");
   sampling->add_option("--rate", options->rate_hz,
                        "sample at HZ from t_min: t_i = t_min + i*P with the integer period P = round(1e9/HZ) ns, "
-                       "up to t_max, which is included when it lies on this grid; HZ in (0, 2e9]");
+                       "up to t_max, which is included when it lies on this grid; HZ in (0, 2e9]")
+      ->check(positive_number(2e9));  // a period that rounds to at least 1 ns
   sampling->require_option(1);
   eval->add_option("--format", options->format,
                    "csv: value and derivatives (columns below); tum: poses only, TUM trajectory format "

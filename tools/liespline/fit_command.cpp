@@ -22,6 +22,7 @@
 #include "liespline/optimisation/trajectory_fitter.hpp"
 #include "choice_option.hpp"
 #include "measurement_files.hpp"
+#include "number_checks.hpp"
 #include "output_file.hpp"
 #include "subcommands.hpp"
 #include "usage_error.hpp"
@@ -85,6 +86,10 @@ std::filesystem::path beside(const std::string& out, const std::string& suffix) 
 
 void run_fit(const FitCommandOptions& o) {
   if (o.imu_noise_path && !o.imu_path) throw_usage_error("--imu-noise needs --imu");
+  if (o.jacobians == JacobianMode::kAutodiff && !is_autodiff_fit_order(o.order)) {
+    throw_usage_error("--order " + std::to_string(o.order) + " with --jacobians autodiff: supported orders are [" +
+                      std::to_string(kMinAutodiffFitOrder) + ", " + std::to_string(kMaxAutodiffFitOrder) + "]");
+  }
   if (o.pose_format != "csv" && !(o.csv == io::PoseCsvColumns{})) {
     throw_usage_error("--csv-time-column, --csv-time-unit and --csv-columns apply to --pose-format csv only");
   }
@@ -172,6 +177,8 @@ void run_fit(const FitCommandOptions& o) {
   }
 
   const FitResult result = fit_trajectory(input, options);
+  // A fit far from its noise model is still written (exit 0), but never silently, not even with --quiet.
+  for (const FitWarning& w : result.report.warnings) std::fprintf(stderr, "liespline fit: warning: %s\n", w.message.c_str());
   io::write_spline_description(result.spline, o.out_path);
   std::vector<std::filesystem::path> bias_files;
   if (result.gyroscope_bias_spline) {
@@ -261,6 +268,7 @@ void add_fit_command(CLI::App& app) {
                   "unchanged")
       ->expected(2)
       ->delimiter(',')
+      ->check(positive_number())
       ->capture_default_str();
   fit->add_option("--out", o->out_path, "the fitted spline (liespline-spline/1 JSON), written atomically")->required();
   fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE");
@@ -271,11 +279,16 @@ void add_fit_command(CLI::App& app) {
                   "spline order K (degree K-1): " + std::to_string(kMinFitOrder) + ".." + std::to_string(kMaxFitOrder) +
                       " analytic, " + std::to_string(kMinAutodiffFitOrder) + ".." +
                       std::to_string(kMaxAutodiffFitOrder) + " with autodiff")
+      ->check(integer_in(kMinFitOrder, kMaxFitOrder))
       ->capture_default_str();
   fit->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing in SECONDS (rounded to whole ns)")
+      ->check(positive_number())
       ->capture_default_str();
-  fit->add_option("--position-sigma", o->position_sigma_m, "pose position noise per axis [m]")->capture_default_str();
+  fit->add_option("--position-sigma", o->position_sigma_m, "pose position noise per axis [m]")
+      ->check(positive_number())
+      ->capture_default_str();
   fit->add_option("--rotation-sigma", o->rotation_sigma_rad, "pose rotation noise per axis [rad]")
+      ->check(positive_number())
       ->capture_default_str();
   fit->add_flag("--estimate-biases,!--no-estimate-biases", o->estimate_biases,
                 "estimate the gyroscope and accelerometer biases (default on; off: held at zero)");
@@ -283,12 +296,16 @@ void add_fit_command(CLI::App& app) {
                 "estimate the gravity direction, |g| fixed (default on)");
   fit->add_flag("--estimate-time-offset", o->estimate_time_offset,
                 "estimate the IMU clock offset (trajectory time = IMU stamp + offset)");
-  fit->add_option("--max-time-offset", o->max_time_offset_s, "bound on |offset| [s]")->capture_default_str();
+  fit->add_option("--max-time-offset", o->max_time_offset_s, "bound on |offset| [s]")
+      ->check(positive_number())
+      ->capture_default_str();
   add_vector3_option(fit, "--gravity", o->gravity, "world gravity vector (start value) [m/s^2]");
   add_choice_option(fit, o->bias_model,
                     "constant, or random-walk-spline: a linear bias spline with a random-walk prior (knots every "
                     "--bias-knot-spacing s; written to OUT_gyroscope_bias.json and OUT_accelerometer_bias.json)");
-  fit->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")->capture_default_str();
+  fit->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")
+      ->check(positive_number())
+      ->capture_default_str();
   fit->add_option("--smoothness", o->smoothness,
                   "prior pulling a derivative to zero: none, acceleration or jerk (keeps gaps well posed)")
       ->check(CLI::IsMember({"none", "acceleration", "jerk"}))
@@ -297,23 +314,30 @@ void add_fit_command(CLI::App& app) {
                   "white-noise densities of the prior: ROTATION,POSITION (rad/s^n*sqrt(s), m/s^n*sqrt(s))")
       ->expected(2)
       ->delimiter(',')
+      ->check(positive_number())
       ->capture_default_str();
   add_choice_option(fit, o->loss, "robust loss on the measurements");
-  fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")->capture_default_str();
+  fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")
+      ->check(positive_number())
+      ->capture_default_str();
   add_choice_option(fit, o->jacobians,
                     "analytic (ours) or autodiff (ceres::Jet through ours, one residual block per measurement: "
                     "a check of the analytic Jacobians)");
   add_choice_option(fit, o->residual_blocks,
                     "with analytic Jacobians: per-segment (one block per sensor and knot interval) or "
                     "per-measurement (one block per measurement, for comparison)");
-  fit->add_option("--threads", o->threads, "Ceres threads")->capture_default_str();
-  fit->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations")->capture_default_str();
+  fit->add_option("--threads", o->threads, "Ceres threads")->check(integer_in(1, 1024))->capture_default_str();
+  fit->add_option("--max-iterations", o->max_iterations, "Levenberg-Marquardt iterations")
+      ->check(integer_in(1, 1'000'000))
+      ->capture_default_str();
   add_choice_option(fit, o->duplicates,
                     "equal consecutive time stamps in a file: error, or keep-first (the later rows are skipped and "
                     "counted)");
   fit->add_option("--from", o->from_s, "use measurements from this many seconds after the first pose")
+      ->check(non_negative_number())
       ->capture_default_str();
-  fit->add_option("--duration", o->duration_s, "use this many seconds of measurements (default: all)");
+  fit->add_option("--duration", o->duration_s, "use this many seconds of measurements (default: all)")
+      ->check(positive_number());
   fit->add_flag("--quiet", o->quiet, "no progress lines and no text report (errors are still printed)");
   fit->footer(
       "The spline covers the poses in the window; IMU samples outside it are left out and counted\n"

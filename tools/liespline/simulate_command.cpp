@@ -2,6 +2,7 @@
 // built-in motion), written in dataset formats, seeded and reproducible.
 
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "liespline/io/text_parsing.hpp"
+#include "number_checks.hpp"
 #include "simulation_scenario.hpp"
 #include "subcommands.hpp"
 #include "vector_option.hpp"
@@ -107,28 +109,36 @@ void add_simulate_command(CLI::App& app) {
           ->capture_default_str();
   CLI::Option* duration = sim->add_option("--duration", options->duration_s,
                                           "built-in motion: length [s], rounded up to whole truth knot intervals")
+                              ->check(positive_number())
                               ->capture_default_str();
   CLI::Option* knots = sim->add_option("--truth-knot-spacing", options->truth_knot_spacing_s,
                                        "built-in motion: knot spacing of the ground-truth spline (order 4) [s]")
+                           ->check(positive_number())
                            ->capture_default_str();
   CLI::Option* start = sim->add_option("--start-ns", options->start_ns,
                                        "built-in motion: start time, int64 ns (default a Unix-epoch time)")
                            ->capture_default_str();
   for (CLI::Option* built_in : {trajectory, duration, knots, start}) spline->excludes(built_in);
   sim->add_option("--seed", options->seed, "seed of every noise stream and of the built-in motion's phases")
+      ->check(integer_in(0, std::numeric_limits<long long>::max()))
       ->capture_default_str();
   sim->add_option("--imu-noise", options->imu_noise_path,
                   "IMU noise model, EuRoC/Kalibr sensor.yaml (densities, random walks, rate_hz, optional T_BS); "
                   "default: EuRoC's ADIS16448");
-  sim->add_option("--imu-rate", options->imu_rate_hz, "IMU rate [Hz] (default: rate_hz of the noise model, 200)");
+  sim->add_option("--imu-rate", options->imu_rate_hz, "IMU rate [Hz] (default: rate_hz of the noise model, 200)")
+      ->check(positive_number());
   add_vector3_option(sim, "--gravity", options->gravity, "world gravity vector [m/s^2]");
   add_vector3_option(sim, "--gyro-bias", options->gyro_bias, "initial gyroscope bias [rad/s] (IMU frame)");
   add_vector3_option(sim, "--accel-bias", options->accel_bias, "initial accelerometer bias [m/s^2] (IMU frame)");
-  sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")->capture_default_str();
+  sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")
+      ->check(positive_number())
+      ->capture_default_str();
   sim->add_option("--position-sigma", options->position_sigma_m, "pose position noise per axis [m]")
+      ->check(non_negative_number())
       ->capture_default_str();
   sim->add_option("--rotation-sigma", options->rotation_sigma_rad,
                   "pose rotation noise per axis, body frame [rad]")
+      ->check(non_negative_number())
       ->capture_default_str();
   sim->add_flag("--quiet", options->quiet, "print nothing on success");
   sim->footer(kFooter);

@@ -2,7 +2,6 @@
 // Option values that CLI11 reads as plain numbers and liespline checks and converts: 3-vectors
 // ("--gravity 0,0,-9.81" or "--gravity 0 0 -9.81") and durations in seconds → int64 ns.
 
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,15 +11,9 @@
 
 #include "liespline/core/errors.hpp"
 #include "liespline/core/time.hpp"
+#include "number_checks.hpp"
 
 namespace liespline::cli {
-
-/// The shortest text that reads back to x ("-0.1", not "-0.10000000000000001").
-inline std::string shortest(double x) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, result.ptr);
-}
 
 /// Registers an option taking exactly three numbers, comma- or space-separated.
 inline CLI::Option* add_vector3_option(CLI::App* app, const std::string& name, std::vector<double>& value,

@@ -195,13 +195,33 @@ struct FitInput {
   std::vector<ImuSample> imu;
 };
 
-/// Unweighted residual RMS of one sensor, per axis (world axes for position, body axes for
-/// rotation, IMU axes for the IMU), over the `count` measurements used.
+/// The residuals of one sensor after the fit, against its noise model, per axis (world axes for
+/// position, body axes for rotation, IMU axes for the IMU), over the `count` measurements used;
+/// without the robust loss. docs/fitting.md ("Residuals against the noise model") explains them.
 struct SensorResidualRms {
   std::string sensor;  ///< "position", "rotation", "gyroscope", "accelerometer"
   std::string unit;    ///< "m", "rad", "rad/s", "m/s^2"
   std::size_t count = 0;
-  Eigen::Vector3d rms = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rms = Eigen::Vector3d::Zero();    ///< residual RMS [unit]
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();  ///< the noise model's σ of one measurement [unit]
+  /// rms / sigma: near 1 (a little below, as the fit absorbs some noise) when the data follow the model.
+  Eigen::Vector3d normalised_rms = Eigen::Vector3d::Zero();
+  /// Correlation of consecutive residuals: near 0 (±1/√count) for white noise, near 1 when the
+  /// residual is unmodelled motion (knots too coarse) or a clock offset.
+  Eigen::Vector3d lag1_correlation = Eigen::Vector3d::Zero();
+  /// Share of the measurements with a component beyond kOutlierSigmas·σ (Gaussian noise: < 1e-5).
+  double outlier_fraction = 0.0;
+};
+
+/// A residual component beyond this many σ counts towards SensorResidualRms::outlier_fraction.
+inline constexpr double kOutlierSigmas = 5.0;
+/// A sensor whose normalised RMS is above this factor, or below its inverse, gets a FitWarning.
+inline constexpr double kNoiseModelFactor = 3.0;
+
+/// A sensor whose residuals are far from its noise model: which one, and the likely cause in words.
+struct FitWarning {
+  std::string sensor;   ///< as in SensorResidualRms
+  std::string message;  ///< what was measured, the likely cause and what to try
 };
 
 /// Where Ceres spent a solve's time (sums over all solves) [s], from ceres::Solver::Summary.
@@ -222,6 +242,7 @@ struct FitReport {
   std::string termination;       ///< Ceres' termination message
   bool converged = false;        ///< Ceres CONVERGENCE (false: iteration limit or failure)
   std::vector<SensorResidualRms> residual_rms;  ///< one entry per sensor used
+  std::vector<FitWarning> warnings;             ///< sensors far from their noise model (noise_model_warnings)
   /// Constant bias, or the time average of the bias spline [rad/s], [m/s²] (IMU frame).
   std::optional<Eigen::Vector3d> gyroscope_bias, accelerometer_bias;
   std::optional<Eigen::Vector3d> gravity;      ///< world gravity g [m/s²] (accelerometer used)
@@ -270,6 +291,12 @@ class MeasurementOutOfRange : public OutOfRange {
 ///         the valid range or value); MeasurementOutOfRange (an OutOfRange) for a measurement
 ///         outside the interval with OutOfRangePolicy::kThrow.
 FitResult fit_trajectory(const FitInput& input, const FitOptions& options);
+
+/// The warnings for the sensors of `residuals` whose normalised RMS (on some axis) is above
+/// kNoiseModelFactor or below 1/kNoiseModelFactor, each naming the likely cause: correlated
+/// residuals (lag-1 correlation > 0.5: knots too coarse, or a time offset), outliers (more than 1%
+/// beyond kOutlierSigmas·σ), or white residuals at the wrong level (the stated noise is off).
+std::vector<FitWarning> noise_model_warnings(const std::vector<SensorResidualRms>& residuals);
 
 /// Human-readable report (the CLI's default output), one item a line, with the solve time's breakdown.
 std::string format_report(const FitReport& report);
