@@ -28,8 +28,6 @@ set_target_properties(liespline_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${LIESPLINE_PYTHON_PACKAGE_DIR})
 target_link_libraries(liespline_python PRIVATE liespline::io Threads::Threads)
-target_precompile_headers(liespline_python PRIVATE <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h>
-  <Eigen/Core> <Eigen/Geometry>)
 target_compile_definitions(liespline_python PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}")
 # fit_trajectory and its FitReport need the Ceres layer's compiled fitter.
 if(TARGET liespline::fit)

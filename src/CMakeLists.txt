@@ -65,9 +65,10 @@ if(LIESPLINE_BUILD_CERES)
   target_include_directories(liespline_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/optimisation
                              PUBLIC $<BUILD_INTERFACE:${generated_include}>)
   target_link_libraries(liespline_fit PUBLIC liespline::ceres liespline::io PRIVATE nlohmann_json::nlohmann_json)
-  # Precompiled headers (here, for the tool, the tests and the Python module): the external
-  # headers every translation unit of a target parses are parsed once per target;
-  # -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns them off (for ccache, for example).
+  # Precompiled headers (here and for the tests): Ceres and Eigen, which every translation unit
+  # of the fitter parses, are parsed once (measured: 3-13 s less per unit; for the tool and the
+  # Python module, whose units each need a different part of CLI11, JSON and pybind11, they cost
+  # more than they saved). -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns them off (for ccache).
   target_precompile_headers(liespline_fit PRIVATE <ceres/ceres.h> <Eigen/Core> <Eigen/Geometry> <string> <vector>)
   install(TARGETS liespline_fit EXPORT liesplineTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -241,6 +241,19 @@ TEST_F(Fit, ProgressLinesOnlyOnATerminalAndQuietSilencesEverything) {
   EXPECT_EQ(pessimistic.err.find("liespline fit: warning: position: residual RMS 0."), 0u) << pessimistic.err;
   EXPECT_NE(pessimistic.err.find("liespline fit: warning: rotation: residual RMS 0."), std::string::npos);
   EXPECT_NE(pessimistic.err.find("σ is too large for these data"), std::string::npos) << pessimistic.err;
+  // --estimate-noise weights the poses by their own scatter and says how far the given σ was off.
+  const ToolRun estimated = run(poses + " --estimate-noise --report-json " + quoted(dir_ / "noise.json"));
+  ASSERT_EQ(estimated.status, 0) << estimated.err;
+  EXPECT_EQ(estimated.err.find("liespline fit: warning: position: noise estimated at 0."), 0u) << estimated.err;
+  EXPECT_NE(estimated.err.find("× the given σ"), std::string::npos) << estimated.err;
+  EXPECT_NE(estimated.out.find("noise: estimated from the residuals in "), std::string::npos) << estimated.out;
+  const auto report = nlohmann::json::parse(read_text(dir_ / "noise.json"))["fit"];
+  EXPECT_GE(report["noise_rounds"].get<int>(), 2);
+  for (const auto& sensor : report["residual_rms"]) {
+    const double sigma = sensor["sigma"][0].get<double>();  // simulate's σ: 1 mm, 1 mrad
+    EXPECT_GT(sigma, 0.7e-3) << sensor["sensor"];
+    EXPECT_LT(sigma, 1.15e-3) << sensor["sensor"];
+  }
   // With the simulated noise there is nothing to warn about.
   const std::string args = poses + " --position-sigma 0.001 --rotation-sigma 0.001";
   const ToolRun piped = run(args);
@@ -415,9 +428,11 @@ TEST_F(Fit, BadOptions) {
   // Option values out of range are usage errors (status 2), named before any file is read.
   expect_rejected("--order 12", 2, "--order: 12 is invalid; it must be in [" + std::to_string(kMinFitOrder) + ", " +
                                        std::to_string(kMaxFitOrder) + "]");
-  expect_rejected("--order " + std::to_string(kMaxAutodiffFitOrder + 1) + " --jacobians autodiff", 2,
-                  "supported orders are [" + std::to_string(kMinAutodiffFitOrder) + ", " +
-                      std::to_string(kMaxAutodiffFitOrder) + "]");
+  if (kMaxFitOrder > kMaxAutodiffFitOrder) {  // an order compiled without its autodiff check
+    expect_rejected("--order " + std::to_string(kMaxFitOrder) + " --jacobians autodiff", 2,
+                    "supported orders are [" + std::to_string(kMinAutodiffFitOrder) + ", " +
+                        std::to_string(kMaxAutodiffFitOrder) + "]");
+  }
   expect_rejected("--knot-spacing 0", 2, "--knot-spacing: 0 is invalid; it must be finite and > 0");
   expect_rejected("--knot-spacing -0.1", 2, "--knot-spacing: -0.1 is invalid");
   expect_rejected("--threads 0", 2, "--threads: 0 is invalid; it must be in [1, 1024]");

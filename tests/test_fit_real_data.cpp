@@ -386,6 +386,10 @@ TEST(RealDataFit, TumFr2DeskDuplicateIsNamedAndGapsAreBridged) {
   ASSERT_NE(after, read.samples.end());
   const TimeNs gap_end = after->t_ns;
   EXPECT_GT(gap_end - gap_begin, 11 * kSecond);
+  // The report names it.
+  EXPECT_TRUE(std::any_of(fit.report.gaps.begin(), fit.report.gaps.end(), [&](const MeasurementGap& g) {
+    return g.list == "poses" && g.begin_ns <= gap_begin && g.end_ns == gap_end;
+  })) << format_report(fit.report);
   double max_data_acceleration = 0.0, max_gap_acceleration = 0.0;
   for (const PoseSample& p : read.samples) {
     if (p.t_ns < begin || p.t_ns > end) continue;

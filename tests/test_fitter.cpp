@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <random>
 #include <string>
 #include <tuple>
@@ -218,6 +219,11 @@ void recovers_truth(TrajectoryModel model) {
           << s.sensor << " axis " << a;
     }
     EXPECT_LT(s.outlier_fraction, 0.01) << s.sensor;  // Gaussian: 6e-7 per component beyond 5σ
+    // The median-based scale of Gaussian residuals is their RMS, to its own spread (~1.7/√count).
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(s.normalised_robust_scale[a], s.normalised_rms[a], 5.0 / std::sqrt(static_cast<double>(s.count)))
+          << s.sensor << " axis " << a;
+    }
   }
   EXPECT_TRUE(r.warnings.empty()) << format_report(r);
 }
@@ -435,12 +441,13 @@ TEST(SimulatedFit, RandomWalkBiasSplineFollowsAConstantBias) {
 
 // A fit far from its noise model says so, with the likely cause: the rules of
 // noise_model_warnings on constructed statistics, then a real case (knots too coarse).
-SensorResidualRms statistics(double normalised, double lag1, double outliers) {
+SensorResidualRms statistics(double normalised, double lag1, double outliers, double robust_scale = 1.0) {
   SensorResidualRms s{"position", "m", 1000};
   s.sigma = Eigen::Vector3d::Constant(0.001);
   s.normalised_rms = Eigen::Vector3d(1.0, normalised, 1.0);
   s.rms = 0.001 * s.normalised_rms;
   s.lag1_correlation = Eigen::Vector3d(0.0, lag1, 0.0);
+  s.normalised_robust_scale = Eigen::Vector3d(1.0, robust_scale, 1.0);
   s.outlier_fraction = outliers;
   return s;
 }
@@ -456,10 +463,14 @@ TEST(NoiseModelWarnings, NameTheLikelyCause) {
   EXPECT_NE(coarse.find("correlated in time (lag-1 correlation 0.95)"), std::string::npos) << coarse;
   EXPECT_NE(coarse.find("smaller knot spacing"), std::string::npos) << coarse;
   EXPECT_NE(coarse.find("time offset"), std::string::npos) << coarse;
-  const std::string outliers = only(statistics(4.0, 0.1, 0.02));
+  const std::string outliers = only(statistics(4.0, 0.1, 0.02, 1.1));
+  EXPECT_NE(outliers.find("bulk of the residuals is at 1.10σ"), std::string::npos) << outliers;
   EXPECT_NE(outliers.find("2.0% of the measurements lie beyond 5σ: outliers"), std::string::npos) << outliers;
-  const std::string understated = only(statistics(3.5, 0.1, 0.0));
-  EXPECT_NE(understated.find("white but larger than the stated noise"), std::string::npos) << understated;
+  const std::string understated = only(statistics(3.5, 0.1, 0.0, 3.4));
+  EXPECT_NE(understated.find("larger than the stated noise throughout"), std::string::npos) << understated;
+  // Most samples beyond 5σ is a noise level, not outliers (EuRoC's IMU in flight, with static σ).
+  const std::string vibration = only(statistics(20.0, -0.2, 0.95, 18.0));
+  EXPECT_NE(vibration.find("larger than the stated noise throughout"), std::string::npos) << vibration;
   const std::string overstated = only(statistics(0.2, 0.0, 0.0));
   EXPECT_NE(overstated.find("residual RMS 0.20σ on y"), std::string::npos) << overstated;
   EXPECT_NE(overstated.find("σ is too large"), std::string::npos) << overstated;
@@ -485,6 +496,49 @@ TEST(NoiseModelWarnings, CoarseKnotsAreNamed) {
   // With the simulated knots the same data fit their noise.
   options.knot_spacing_ns = kDt;
   EXPECT_TRUE(fit_trajectory(input, options).report.warnings.empty());
+}
+
+// estimate_noise: σ given 10× too large for the poses' position and 5× too small for the
+// gyroscope; the fit finds each sensor's level (the spline absorbs a little of the noise, so the
+// estimate may be a few percent low: the bounds are 0.8..1.15 of the simulated σ) and warns about
+// the two given values that were far off, not about the two that were right.
+TEST(NoiseModelWarnings, EstimatedNoiseMatchesTheSimulatedOne) {
+  std::mt19937 rng(31);
+  const Truth truth = random_truth(20 + 3, rng);
+  const FitInput input = simulate<4>(truth, false, true, rng);
+  FitOptions options;
+  options.order = 4;
+  options.knot_spacing_ns = kDt;
+  options.pose_noise = {10.0 * kPoseSigmaP, kPoseSigmaR};
+  ImuFitOptions imu;
+  imu.noise = kNoise;
+  imu.noise.gyroscope_noise_density /= 5.0;
+  options.imu = imu;
+  options.estimate_noise = true;
+  const FitReport r = fit_trajectory(input, options).report;
+  ASSERT_TRUE(r.converged) << format_report(r);
+  EXPECT_GE(r.noise_rounds, 2);
+  EXPECT_LE(r.noise_rounds, kMaxNoiseRounds);
+  ASSERT_EQ(r.residual_rms.size(), 4u);
+  const std::map<std::string, double> simulated{
+      {"position", kPoseSigmaP}, {"rotation", kPoseSigmaR},
+      {"gyroscope", kNoise.gyroscope_noise_density * std::sqrt(kNoise.rate_hz)},
+      {"accelerometer", kNoise.accelerometer_noise_density * std::sqrt(kNoise.rate_hz)}};
+  const std::map<std::string, double> given_scale{
+      {"position", 10.0}, {"rotation", 1.0}, {"gyroscope", 0.2}, {"accelerometer", 1.0}};
+  for (const SensorResidualRms& s : r.residual_rms) {
+    const double truth_sigma = simulated.at(s.sensor);
+    EXPECT_GT(s.sigma[0], 0.8 * truth_sigma) << s.sensor;
+    EXPECT_LT(s.sigma[0], 1.15 * truth_sigma) << s.sensor;
+    EXPECT_NEAR(s.sigma_scale * given_scale.at(s.sensor), s.sigma[0] / truth_sigma, 1e-9) << s.sensor;
+    EXPECT_LT((s.normalised_rms.array() - 1.0).abs().maxCoeff(), 0.25) << s.sensor;
+  }
+  ASSERT_EQ(r.warnings.size(), 2u) << format_report(r);
+  EXPECT_EQ(r.warnings[0].sensor, "position");
+  EXPECT_NE(r.warnings[0].message.find("noise estimated at 0."), std::string::npos) << r.warnings[0].message;
+  EXPECT_EQ(r.warnings[1].sensor, "gyroscope");
+  EXPECT_NE(r.warnings[1].message.find("far from the given noise model"), std::string::npos) << r.warnings[1].message;
+  EXPECT_NE(format_report(r).find("noise: estimated from the residuals in "), std::string::npos);
 }
 
 }  // namespace

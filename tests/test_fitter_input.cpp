@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -64,7 +65,7 @@ TEST(FitterInput, EmptyListsAreRejected) {
               HasSubstr("IMU list is empty"));
   // IMU samples without IMU options would be ignored: that is refused rather than done silently.
   EXPECT_THAT(message_of<InvalidArgument>([] { fit_trajectory(clean_input(true), {}); }),
-              HasSubstr("FitOptions::imu is not set"));
+              HasSubstr("no IMU options are set"));
 }
 
 TEST(FitterInput, UnsortedMeasurementsNameBothIndicesAndTimes) {
@@ -87,7 +88,7 @@ TEST(FitterInput, DuplicateTimestampIsAnErrorOrKeptFirstAndCounted) {
   input.poses.insert(input.poses.begin() + 51, repeated);
   EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(input, {}); }),
               AllOf(HasSubstr("poses[51] at 500000000 ns repeats the time stamp of poses[50]"),
-                    HasSubstr("kKeepFirst")));
+                    HasSubstr("the duplicates policy keep-first")));
   FitOptions keep;
   keep.duplicates = io::DuplicatePolicy::kKeepFirst;
   const FitResult fit = fit_trajectory(input, keep);
@@ -141,6 +142,37 @@ TEST(FitterInput, MeasurementsOutsideTheIntervalThrowOrAreDroppedAndCounted) {
   options.interval_begin_ns = 2000 * kMs;
   options.interval_end_ns = 3000 * kMs;
   EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(input, options); }), HasSubstr("no measurements inside"));
+}
+
+// A gap: poses at 100 Hz over [0, 1] s and [1.5, 2.5] s. The error for the empty knots names it
+// and the prior; with the prior the fit bridges it and reports it (text and JSON).
+TEST(FitterInput, GapsAreNamedAndReported) {
+  FitInput input;
+  for (TimeNs t = 0; t <= 2500 * kMs; t += 10 * kMs) {
+    if (t > 1000 * kMs && t < 1500 * kMs) continue;
+    input.poses.push_back({t, SO3d::exp(Eigen::Vector3d(0.0, 0.0, 1e-9 * static_cast<double>(t))),
+                           Eigen::Vector3d(1e-9 * static_cast<double>(t), 0.0, 0.0)});
+  }
+  FitOptions options;
+  options.knot_spacing_ns = 100 * kMs;
+  EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(input, options); }),
+              AllOf(HasSubstr("has no measurement"),
+                    HasSubstr("1 gap(s); the longest: poses from 1000000000 to 1500000000 ns (0.5 s)"),
+                    HasSubstr("smoothness prior (acceleration) bridges gaps")));
+  options.smoothness = SmoothnessPrior{};
+  const FitReport r = fit_trajectory(input, options).report;
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.gaps.size(), 1u);
+  EXPECT_EQ(r.gaps[0].list, "poses");
+  EXPECT_EQ(r.gaps[0].begin_ns, 1000 * kMs);
+  EXPECT_EQ(r.gaps[0].end_ns, 1500 * kMs);
+  EXPECT_THAT(format_report(r), HasSubstr("gap in poses: 1000000000 to 1500000000 ns (0.5 s)"));
+  const auto json = nlohmann::json::parse(report_to_json(r));
+  EXPECT_EQ(json["gaps"].size(), 1u);
+  EXPECT_EQ(json["gaps"][0]["end_ns"], 1500 * kMs);
+  // Regular sampling has none.
+  std::erase_if(input.poses, [](const PoseSample& p) { return p.t_ns > 1000 * kMs; });
+  EXPECT_TRUE(fit_trajectory(input, options).report.gaps.empty());
 }
 
 TEST(FitterInput, TooFewMeasurementsForTheKnotsNameTheControlPoint) {

@@ -78,6 +78,7 @@ TYPED_TEST(ImuResiduals, Accelerometer) {
   }
 }
 
+#ifndef LIESPLINE_TEST_FEWER_ORDERS  // the twins are left out there (residual_test_helpers.hpp)
 // The fixed-size autodiff twin (make_autodiff_cost_function) on the widest residual of each model:
 // the adapter is generic, one residual per model checks it.
 TEST(ImuResiduals, FixedSizeAutodiffTwin) {
@@ -95,6 +96,7 @@ TEST(ImuResiduals, FixedSizeAutodiffTwin) {
   check.template operator()<SplitPoseModel<4>>();
   check.template operator()<SE3PoseModel<4>>();
 }
+#endif
 
 // An IMU at rest, level, with identity R_BI reads +|g| up and zero rate: the sign convention of g.
 TEST(ImuConvention, AtRestTheAccelerometerReadsMinusGravity) {

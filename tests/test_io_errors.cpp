@@ -1,6 +1,7 @@
 // Every rejected spline file raises io::FormatError (or io::FileError) whose message names the
 // source, the offending value and the valid range.
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -40,7 +41,8 @@ struct SplineText {
     SplineText s;
     s.fields = {{"format", "\"liespline-spline/1\""}, {"group", "\"SE3\""}, {"order", std::to_string(order)},
                 {"t0_ns", "1000"}, {"dt_ns", "250"}};
-    for (int m = 0; m < count; ++m) s.points.push_back(m % 2 ? "[0, 0.6, 0, 0.8, 1, 2, 3]" : "[0, 0, 0, 1, -1, 0.5, 2]");
+    const std::array<std::string, 2> points{"[0, 0, 0, 1, -1, 0.5, 2]", "[0, 0.6, 0, 0.8, 1, 2, 3]"};
+    for (int m = 0; m < count; ++m) s.points.push_back(points[static_cast<std::size_t>(m % 2)]);
     return s;
   }
   static SplineText rn(int dim, int order = 4) {

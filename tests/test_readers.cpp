@@ -260,7 +260,7 @@ TEST(Tum, BadNumbersAndColumnCountsNameLineAndColumn) {
 
 TEST(Tum, TimesMustIncreaseAndDuplicatesFollowThePolicy) {
   const std::string text = "# c\n1.0 0 0 0 0 0 0 1\n2.0 1 0 0 0 0 0 1\n2.0 2 0 0 0 0 0 1\n3.0 3 0 0 0 0 0 1\n";
-  expect_text_error([&] { tum(text); }, 4, 1, {"repeats line 3", "2.000000000 s", "DuplicatePolicy::kKeepFirst"});
+  expect_text_error([&] { tum(text); }, 4, 1, {"repeats line 3", "2.000000000 s", "duplicates policy keep-first"});
   const auto kept = tum(text, {.duplicates = io::DuplicatePolicy::kKeepFirst});
   ASSERT_EQ(kept.samples.size(), 3u);
   EXPECT_EQ(kept.samples[1].position.x(), 1.0);  // the first of the two is kept

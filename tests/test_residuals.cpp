@@ -77,6 +77,7 @@ TYPED_TEST(PoseModelResiduals, PositionWithAndWithoutLeverArm) {
   }
 }
 
+#ifndef LIESPLINE_TEST_FEWER_ORDERS  // the twins are left out there (residual_test_helpers.hpp)
 // The fixed-size autodiff twin (make_autodiff_cost_function), once per model; the other checks
 // use the dynamic twin (see cost_function_checks.hpp).
 TEST(PoseResiduals, FixedSizeAutodiffTwin) {
@@ -93,6 +94,7 @@ TEST(PoseResiduals, FixedSizeAutodiffTwin) {
   check.template operator()<SplitPoseModel<5>>();
   check.template operator()<SE3PoseModel<5>>();
 }
+#endif
 
 // ----- single-spline residuals (docs/mathematics.md §5.1) -----
 
@@ -116,7 +118,8 @@ TYPED_TEST_SUITE(SplineResiduals, GroupOrders);
 TYPED_TEST(SplineResiduals, ValueAndDerivatives) {
   using G = typename TypeParam::G;
   constexpr int K = TypeParam::K;
-  constexpr test::Autodiff kTwin = K == (VectorSpaceGroup<G> ? 4 : 5) ? test::Autodiff::kDynamic : test::Autodiff::kNone;
+  constexpr test::Autodiff kTwin = test::kAutodiffTwins && K == (VectorSpaceGroup<G> ? 4 : 5) ? test::Autodiff::kDynamic
+                                                                                              : test::Autodiff::kNone;
   std::mt19937 rng(20);
   for (int trial = 0; trial < 3; ++trial) {
     using Value = SplineValueResidual<G, K>;
@@ -134,6 +137,7 @@ TYPED_TEST(SplineResiduals, ValueAndDerivatives) {
   }
 }
 
+#ifndef LIESPLINE_TEST_FEWER_ORDERS  // the twins are left out there (residual_test_helpers.hpp)
 // The baseline product rule through ceres::Jet (column a of the trajectory-estimation benchmark)
 // against our analytic Jacobians, at the largest order of each Lie group (test_spline checks the
 // product rule against the recurrences in double for every order).
@@ -153,6 +157,7 @@ TEST(SplineResiduals, BaselineAutodiffTwinMatchesAnalytic) {
   check.template operator()<SO3d, 6>();
   check.template operator()<SE3d, 6>();
 }
+#endif
 
 TEST(RandomWalkResidual, ConsistentAndZeroForEqualBlocks) {
   std::mt19937 rng(30);

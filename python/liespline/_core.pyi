@@ -165,7 +165,15 @@ class SensorResidualRms:
     sigma: FloatArray
     normalised_rms: FloatArray
     lag1_correlation: FloatArray
+    normalised_robust_scale: FloatArray
     outlier_fraction: float
+    sigma_scale: float
+
+class MeasurementGap:
+    """A stretch without measurements in one list. Read-only attributes."""
+    list: str
+    begin_ns: int
+    end_ns: int
 
 class FitWarning:
     """A sensor far from its noise model, with the likely cause. Read-only attributes."""
@@ -178,6 +186,7 @@ class FitReport:
     Read-only attributes."""
     iterations: int
     solves: int
+    noise_rounds: int
     solve_time_s: float
     solve_times: SolveTimes
     initial_cost: float
@@ -186,6 +195,7 @@ class FitReport:
     converged: bool
     residual_rms: list[SensorResidualRms]
     warnings: list[FitWarning]
+    gaps: list[MeasurementGap]
     gyroscope_bias: Optional[FloatArray]
     accelerometer_bias: Optional[FloatArray]
     gravity: Optional[FloatArray]
@@ -234,6 +244,7 @@ def fit_trajectory(
     function_tolerance: float = 1e-8,
     gradient_tolerance: float = 1e-10,
     parameter_tolerance: float = 1e-8,
+    estimate_noise: bool = False,
     progress: Optional[Callable[[dict[str, Any]], None]] = None,
 ) -> Tuple[Spline, FitReport]:
     """Fits a spline trajectory (Ceres, C++); returns the spline and its FitReport. Choices are

@@ -252,6 +252,8 @@ liespline.FIT_CHOICES (the CLI's names too):
                    sensor and knot interval, or per measurement)
   loss, loss_scale )" + quoted_names<RobustLoss>() + R"(, scale in sigma units
   threads, max_iterations, function_tolerance, gradient_tolerance, parameter_tolerance
+  estimate_noise   re-fit with each sensor's sigma scaled to its residuals until the scales settle
+                   (C++ FitOptions::estimate_noise; the scales: SensorResidualRms.sigma_scale)
   progress         callable(dict) called after each solver iteration with iteration, cost,
                    cost_change, gradient_max_norm, elapsed_s, step_accepted; an exception it
                    raises stops further calls and is re-raised when the fit returns
@@ -285,7 +287,7 @@ void bind_fit(py::module_& m) {
          double position_sigma_m, double rotation_sigma_rad, bool use_pose_rotation, bool use_pose_position,
          py::handle imu_options, py::handle smoothness, py::handle jacobians, py::handle residual_blocks,
          py::handle loss, double loss_scale, int threads, int max_iterations, double function_tolerance,
-         double gradient_tolerance, double parameter_tolerance, py::handle progress) {
+         double gradient_tolerance, double parameter_tolerance, bool estimate_noise, py::handle progress) {
         FitInput input;
         if (!poses.is_none()) input.poses = parse_poses(poses);
         if (!imu.is_none()) input.imu = parse_imu(imu);
@@ -312,6 +314,7 @@ void bind_fit(py::module_& m) {
         o.function_tolerance = function_tolerance;
         o.gradient_tolerance = gradient_tolerance;
         o.parameter_tolerance = parameter_tolerance;
+        o.estimate_noise = estimate_noise;
 
         // The callback runs on the solver's thread while the GIL is released; a Python exception
         // cannot unwind through Ceres, so it is kept and re-raised after the fit.
@@ -357,7 +360,8 @@ void bind_fit(py::module_& m) {
       py::arg("max_iterations") = defaults.max_iterations,
       py::arg("function_tolerance") = defaults.function_tolerance,
       py::arg("gradient_tolerance") = defaults.gradient_tolerance,
-      py::arg("parameter_tolerance") = defaults.parameter_tolerance, py::arg("progress") = py::none(),
+      py::arg("parameter_tolerance") = defaults.parameter_tolerance,
+      py::arg("estimate_noise") = defaults.estimate_noise, py::arg("progress") = py::none(),
       fit_doc().c_str());
 }
 

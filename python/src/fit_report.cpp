@@ -87,7 +87,12 @@ void bind_fit_report(py::module_& m) {
       .def_property_readonly("lag1_correlation",
                              [](const SensorResidualRms& s) { return array_of(s.lag1_correlation); },
                              "(3,) float64, of consecutive residuals: near 0 for white noise")
+      .def_property_readonly("normalised_robust_scale",
+                             [](const SensorResidualRms& s) { return array_of(s.normalised_robust_scale); },
+                             "(3,) float64, 1.4826 * median |residual / sigma|: the bulk's normalised RMS")
       .def_readonly("outlier_fraction", &SensorResidualRms::outlier_fraction, "share beyond 5 sigma")
+      .def_readonly("sigma_scale", &SensorResidualRms::sigma_scale,
+                    "sigma / the given sigma: 1, or the scale estimate_noise found")
       .def("__repr__", [](const SensorResidualRms& s) { return repr_of(s); });
 
   py::class_<FitWarning>(m, "FitWarning", "A sensor far from its noise model, with the likely cause.")
@@ -95,12 +100,23 @@ void bind_fit_report(py::module_& m) {
       .def_readonly("message", &FitWarning::message)
       .def("__repr__", [](const FitWarning& w) { return "FitWarning(sensor='" + w.sensor + "', message='" + w.message + "')"; });
 
+  py::class_<MeasurementGap>(m, "MeasurementGap", "A stretch without measurements in one list.")
+      .def_readonly("list", &MeasurementGap::list, "'poses' or 'imu'")
+      .def_readonly("begin_ns", &MeasurementGap::begin_ns, "the last sample before the gap")
+      .def_readonly("end_ns", &MeasurementGap::end_ns, "the first sample after it")
+      .def("__repr__", [](const MeasurementGap& g) {
+        return "MeasurementGap(list='" + g.list + "', begin_ns=" + std::to_string(g.begin_ns) +
+               ", end_ns=" + std::to_string(g.end_ns) + ")";
+      });
+
   py::class_<PythonFitReport>(m, "FitReport",
                               "The report of fit_trajectory: the fields of C++ FitReport (trajectory_fitter.hpp) "
                               "and the bias splines. Vectors are (3,) float64 arrays, imu_to_body a (4,) "
                               "[qx, qy, qz, qw] array; what the fit did not estimate is None.")
       .def_readonly("iterations", &FitReport::iterations, "Levenberg-Marquardt iterations (all solves)")
-      .def_readonly("solves", &FitReport::solves, "Ceres solves (more than 1 when the time offset moved samples)")
+      .def_readonly("solves", &FitReport::solves,
+                    "Ceres solves (more than 1 when the time offset moved samples or estimate_noise re-fitted)")
+      .def_readonly("noise_rounds", &FitReport::noise_rounds, "fits made by estimate_noise (0 when it is off)")
       .def_readonly("solve_time_s", &FitReport::solve_time_s, "Ceres total time [s]")
       .def_property_readonly("solve_times", [](const PythonFitReport& r) { return r.solve_times; },
                              "SolveTimes: solve_time_s broken down")
@@ -112,6 +128,8 @@ void bind_fit_report(py::module_& m) {
                              "list of SensorResidualRms, one per sensor used")
       .def_property_readonly("warnings", [](const PythonFitReport& r) { return r.warnings; },
                              "list of FitWarning: sensors far from their noise model (empty when all fit)")
+      .def_property_readonly("gaps", [](const PythonFitReport& r) { return r.gaps; },
+                             "list of MeasurementGap: steps longer than 5 median sampling periods")
       .def_property_readonly("gyroscope_bias", [](const PythonFitReport& r) { return optional_array(r.gyroscope_bias); },
                              "[rad/s], IMU frame (the bias spline's time average); None without the gyroscope")
       .def_property_readonly("accelerometer_bias",

@@ -35,7 +35,7 @@ void read_timed_rows(TextLineReader& reader, const RowFormat& format, const Read
         reader.fail(time_field, "time " + format_time(t, format.time_unit) + " " +
                                     std::string(time_unit_name(format.time_unit)) + " repeats line " +
                                     std::to_string(previous_line) +
-                                    "; timestamps must be strictly increasing (DuplicatePolicy::kKeepFirst "
+                                    "; timestamps must be strictly increasing (the duplicates policy keep-first "
                                     "keeps the first row and reports the others)");
       }
       report.skipped_duplicate_lines.push_back(reader.line_number());

@@ -29,6 +29,23 @@ std::vector<FitWarning> noise_model_warnings(const std::vector<SensorResidualRms
   std::vector<FitWarning> warnings;
   for (const SensorResidualRms& s : residuals) {
     if (s.count == 0) continue;
+    if (s.sigma_scale != 1.0) {
+      // The level was estimated: what remains worth a warning is a given σ that was far off, and
+      // a systematic error, which no noise level describes.
+      if (s.sigma_scale <= kNoiseModelFactor && s.sigma_scale >= 1.0 / kNoiseModelFactor) continue;
+      int axis = 0;
+      s.lag1_correlation.maxCoeff(&axis);
+      std::string message = s.sensor + ": noise estimated at " + fixed(s.sigma_scale, 2) + "× the given σ (σ = " +
+                            fixed(s.sigma[0], 6) + " " + s.unit + "), far from the given noise model";
+      if (s.lag1_correlation[axis] > 0.5) {
+        message += "; the residuals are correlated in time (lag-1 correlation " + fixed(s.lag1_correlation[axis], 2) +
+                   " on " + axis_name(axis) + "), so part of them is a systematic error that no noise level "
+                   "describes: knots too coarse (a smaller knot spacing), a time offset between the sensors "
+                   "(estimate it), or an unmodelled bias";
+      }
+      warnings.push_back({s.sensor, message});
+      continue;
+    }
     int worst = 0;
     s.normalised_rms.maxCoeff(&worst);
     int best = 0;
@@ -43,12 +60,13 @@ std::vector<FitWarning> noise_model_warnings(const std::vector<SensorResidualRms
         cause = "the residuals are correlated in time (lag-1 correlation " + fixed(s.lag1_correlation[worst], 2) +
                 "), a systematic error: the spline cannot follow the motion (knots too coarse: a smaller knot "
                 "spacing), a time offset between the sensors (estimate it), or an unmodelled bias";
-      } else if (s.outlier_fraction > 0.01) {
-        cause = fixed(100.0 * s.outlier_fraction, 1) + "% of the measurements lie beyond " + fixed(kOutlierSigmas, 0) +
+      } else if (s.normalised_robust_scale[worst] < kNoiseModelFactor && s.outlier_fraction > 0.01) {
+        cause = "the bulk of the residuals is at " + fixed(s.normalised_robust_scale[worst], 2) + "σ (median-based), but " +
+                fixed(100.0 * s.outlier_fraction, 1) + "% of the measurements lie beyond " + fixed(kOutlierSigmas, 0) +
                 "σ: outliers (a robust loss, Huber or Cauchy, limits their weight)";
       } else {
-        cause = "the residuals are white but larger than the stated noise: σ is too small for these data (a "
-                "larger σ for this sensor, or estimate the noise)";
+        cause = "the residuals are larger than the stated noise throughout, neither a systematic error nor a "
+                "few outliers: σ is too small for these data (a larger σ for this sensor, or estimate the noise)";
       }
     } else if (s.normalised_rms[best] < 1.0 / kNoiseModelFactor) {
       cause = "σ is too large for these data, and this sensor gets less weight than its data deserve (a "
@@ -68,6 +86,7 @@ std::string format_report(const FitReport& r) {
       << " ns, interval [" << r.t_min_ns << ", " << r.t_max_ns << "] ns\n";
   out << "solver: " << r.iterations << " iterations in " << r.solves << " solve(s), " << r.solve_time_s << " s, "
       << (r.converged ? "converged" : "not converged") << " (" << r.termination << ")\n";
+  if (r.noise_rounds > 0) out << "noise: estimated from the residuals in " << r.noise_rounds << " fits\n";
   const SolveTimes& t = r.solve_times;
   out << "solve time [s]: residual evaluation " << t.residual_evaluation_s << ", Jacobian evaluation "
       << t.jacobian_evaluation_s << ", linear solver " << t.linear_solver_s << ", other " << t.other_s << "\n";
@@ -77,12 +96,20 @@ std::string format_report(const FitReport& r) {
     out << "rms " << s.sensor << " [" << s.unit << "]: " << s.rms.x() << " " << s.rms.y() << " " << s.rms.z()
         << " (" << s.count << " measurements)\n";
     if (s.count == 0) continue;
-    out << "  " << s.sensor << " vs noise (sigma " << s.sigma.x() << " " << s.unit << "): rms/sigma "
+    out << "  " << s.sensor << " vs noise (sigma " << s.sigma.x() << " " << s.unit;
+    if (s.sigma_scale != 1.0) out << ", estimated: " << s.sigma_scale << " x the given";
+    out << "): rms/sigma "
         << s.normalised_rms.x() << " " << s.normalised_rms.y() << " " << s.normalised_rms.z()
         << ", lag-1 correlation " << s.lag1_correlation.x() << " " << s.lag1_correlation.y() << " "
-        << s.lag1_correlation.z() << ", beyond " << kOutlierSigmas << " sigma " << 100.0 * s.outlier_fraction << "%\n";
+        << s.lag1_correlation.z() << ", robust scale " << s.normalised_robust_scale.x() << " "
+        << s.normalised_robust_scale.y() << " " << s.normalised_robust_scale.z() << ", beyond " << kOutlierSigmas
+        << " sigma " << 100.0 * s.outlier_fraction << "%\n";
   }
   for (const FitWarning& w : r.warnings) out << "warning: " << w.message << "\n";
+  for (const MeasurementGap& g : r.gaps) {
+    out << "gap in " << g.list << ": " << g.begin_ns << " to " << g.end_ns << " ns ("
+        << 1e-9 * static_cast<double>(g.end_ns - g.begin_ns) << " s)\n";
+  }
   const auto vec = [&](const char* name, const std::optional<Eigen::Vector3d>& v, const char* unit) {
     if (v) out << name << " [" << unit << "]: " << v->x() << " " << v->y() << " " << v->z() << "\n";
   };
@@ -109,8 +136,12 @@ std::string report_to_json(const FitReport& r) {
   for (const SensorResidualRms& s : r.residual_rms) {
     rms.push_back({{"sensor", s.sensor}, {"unit", s.unit}, {"count", s.count}, {"rms", vec(s.rms)},
                    {"sigma", vec(s.sigma)}, {"normalised_rms", vec(s.normalised_rms)},
-                   {"lag1_correlation", vec(s.lag1_correlation)}, {"outlier_fraction", s.outlier_fraction}});
+                   {"lag1_correlation", vec(s.lag1_correlation)},
+                   {"normalised_robust_scale", vec(s.normalised_robust_scale)}, {"outlier_fraction", s.outlier_fraction},
+                   {"sigma_scale", s.sigma_scale}});
   }
+  json gaps = json::array();
+  for (const MeasurementGap& g : r.gaps) gaps.push_back({{"list", g.list}, {"begin_ns", g.begin_ns}, {"end_ns", g.end_ns}});
   json warnings = json::array();
   for (const FitWarning& w : r.warnings) warnings.push_back({{"sensor", w.sensor}, {"message", w.message}});
   json imu_to_body = nullptr;
@@ -120,13 +151,14 @@ std::string report_to_json(const FitReport& r) {
   }
   const SolveTimes& t = r.solve_times;
   const json j = {
-      {"iterations", r.iterations}, {"solves", r.solves}, {"solve_time_s", r.solve_time_s},
+      {"iterations", r.iterations}, {"solves", r.solves}, {"noise_rounds", r.noise_rounds},
+      {"solve_time_s", r.solve_time_s},
       {"solve_times",
        {{"residual_evaluation_s", t.residual_evaluation_s}, {"jacobian_evaluation_s", t.jacobian_evaluation_s},
         {"linear_solver_s", t.linear_solver_s}, {"other_s", t.other_s}}},
       {"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
       {"termination", r.termination}, {"converged", r.converged},
-      {"residual_rms", rms}, {"warnings", warnings},
+      {"residual_rms", rms}, {"warnings", warnings}, {"gaps", gaps},
       {"gyroscope_bias", optional_vec(r.gyroscope_bias)}, {"accelerometer_bias", optional_vec(r.accelerometer_bias)},
       {"gravity", optional_vec(r.gravity)},
       {"imu_time_offset_s", r.imu_time_offset_s ? json(*r.imu_time_offset_s) : json(nullptr)},

@@ -101,6 +101,7 @@ FitResult run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOptions
   report.duplicate_poses = prepared.duplicate_poses;
   report.duplicate_imu = prepared.duplicate_imu;
   report.imu_outside_time_offset_margin = prepared.imu_outside_time_offset_margin;
+  report.gaps = prepared.gaps;
   fit.finish(result);
   report.warnings = noise_model_warnings(report.residual_rms);
   return result;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "liespline/measurements/samples.hpp"
+#include "liespline/optimisation/trajectory_fitter.hpp"
 #include "liespline/spline/knot_grid.hpp"
 
 namespace liespline::fitting {
@@ -21,6 +22,7 @@ struct PreparedFit {
   std::size_t dropped_poses = 0, dropped_imu = 0;
   std::size_t duplicate_poses = 0, duplicate_imu = 0;
   std::size_t imu_outside_time_offset_margin = 0;
+  std::vector<MeasurementGap> gaps;        ///< of the poses, then of the IMU
 };
 
 }  // namespace liespline::fitting

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "fit_problem.hpp"
@@ -140,7 +142,7 @@ void check_options(const FitOptions& o, bool has_poses) {
     if (!has_poses) {
       if (o.model != TrajectoryModel::kSO3) {
         throw InvalidArgument("without poses only the SO(3) model can be fitted (the IMU alone leaves position, "
-                              "velocity and gravity unobservable); give poses or use TrajectoryModel::kSO3");
+                              "velocity and gravity unobservable); give poses or use the so3 model");
       }
       if (imu.estimate_gyroscope_bias) {
         throw InvalidArgument("without poses the gyroscope bias is not observable (a constant rate offset is "
@@ -169,8 +171,8 @@ std::vector<Sample> checked_list(const std::vector<Sample>& list, const char* na
     if (n > 0 && s.t_ns == list[n - 1].t_ns) {
       if (duplicates == io::DuplicatePolicy::kError) {
         throw InvalidArgument(where + " repeats the time stamp of " + name + "[" + std::to_string(n - 1) +
-                              "]; time stamps must be strictly increasing (FitOptions::duplicates = "
-                              "io::DuplicatePolicy::kKeepFirst keeps the first)");
+                              "]; time stamps must be strictly increasing (the duplicates policy keep-first "
+                              "keeps the first)");
       }
       ++skipped;
       continue;
@@ -224,6 +226,30 @@ std::vector<Sample> inside(std::vector<Sample> list, const char* name, TimeNs lo
   return out;
 }
 
+/// The gaps of a sorted list: steps longer than kGapFactor median steps.
+template <class Sample>
+void find_gaps(const std::vector<Sample>& list, const char* name, std::vector<MeasurementGap>& gaps) {
+  if (list.size() < 3) return;
+  std::vector<TimeNs> steps;
+  for (std::size_t n = 1; n < list.size(); ++n) steps.push_back(list[n].t_ns - list[n - 1].t_ns);
+  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  const double limit = kGapFactor * static_cast<double>(*middle);
+  for (std::size_t n = 1; n < list.size(); ++n) {
+    if (static_cast<double>(list[n].t_ns - list[n - 1].t_ns) > limit) gaps.push_back({name, list[n - 1].t_ns, list[n].t_ns});
+  }
+}
+
+std::string gap_text(const std::vector<MeasurementGap>& gaps) {
+  if (gaps.empty()) return "";
+  const auto longest = std::max_element(gaps.begin(), gaps.end(), [](const MeasurementGap& a, const MeasurementGap& b) {
+    return a.end_ns - a.begin_ns < b.end_ns - b.begin_ns;
+  });
+  return " The measurements have " + std::to_string(gaps.size()) + " gap(s); the longest: " + longest->list +
+         " from " + std::to_string(longest->begin_ns) + " to " + std::to_string(longest->end_ns) + " ns (" +
+         number(ns_to_seconds(longest->end_ns - longest->begin_ns)) + " s).";
+}
+
 /// Every control point must be touched by some measurement (or prior): control point m enters
 /// segments m−K+1 … m.
 void check_coverage(const fitting::PreparedFit& p, int order, bool rotation_measured, bool position_measured,
@@ -244,8 +270,9 @@ void check_coverage(const fitting::PreparedFit& p, int order, bool rotation_meas
       throw InvalidArgument("too few measurements for the knots: " + std::string(part) + " control point " +
                             std::to_string(m) + " of " + std::to_string(N) + " (its support [" +
                             std::to_string(p.grid.t0_ns + lo * dt) + ", " + std::to_string(p.grid.t0_ns + hi * dt) +
-                            "] ns) has no measurement; use a larger knot spacing than " + std::to_string(dt) +
-                            " ns, more measurements, or a smoothness prior");
+                            "] ns) has no measurement." + gap_text(p.gaps) +
+                            " A smoothness prior (acceleration) bridges gaps; a knot spacing larger than " +
+                            std::to_string(dt) + " ns avoids them only if the motion is slow enough for it");
     }
   };
   std::vector<TimeNs> rotation_times, position_times;
@@ -283,20 +310,80 @@ FitFunction fit_function(TrajectoryModel model, int order) {
   throw InvalidArgument("internal: unknown trajectory model");
 }
 
+/// σ of each sensor, as FitOptions states it (the IMU's as its white-noise densities).
+struct SensorSigmas {
+  std::map<std::string, double> scale{{"position", 1.0}, {"rotation", 1.0}, {"gyroscope", 1.0}, {"accelerometer", 1.0}};
+
+  FitOptions applied_to(const FitOptions& given) const {
+    FitOptions o = given;
+    o.pose_noise.position_sigma_m *= scale.at("position");
+    o.pose_noise.rotation_sigma_rad *= scale.at("rotation");
+    if (o.imu) {
+      o.imu->noise.gyroscope_noise_density *= scale.at("gyroscope");
+      o.imu->noise.accelerometer_noise_density *= scale.at("accelerometer");
+    }
+    return o;
+  }
+};
+
+/// FitOptions::estimate_noise, iterative reweighting: each round multiplies every sensor's σ by
+/// the RMS of its normalised residuals over the axes (the variance-component estimate Σz²/3N of
+/// the last fit) and fits again, until no sensor's factor differs from 1 by more than 2 %. The
+/// report is the last fit's, with the solver counts and times of all rounds.
+FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& p, const FitOptions& given) {
+  SensorSigmas sigmas;
+  FitResult result = fit(p, given);
+  FitReport totals = result.report;
+  int rounds = 1;
+  for (; rounds < kMaxNoiseRounds; ++rounds) {
+    SensorSigmas next = sigmas;
+    bool changed = false;
+    for (const SensorResidualRms& s : result.report.residual_rms) {
+      const double factor = std::sqrt(s.normalised_rms.squaredNorm() / 3.0);
+      if (!std::isfinite(factor) || !(factor > 0.0)) continue;  // exact data: nothing to scale by
+      double& scale = next.scale.at(s.sensor);
+      const double scaled = std::clamp(scale * factor, 1e-6, 1e6);
+      changed = changed || std::abs(scaled / scale - 1.0) > 0.02;
+      scale = scaled;
+    }
+    if (!changed) break;
+    sigmas = next;
+    result = fit(p, sigmas.applied_to(given));
+    totals.iterations += result.report.iterations;
+    totals.solves += result.report.solves;
+    totals.solve_time_s += result.report.solve_time_s;
+    totals.solve_times.residual_evaluation_s += result.report.solve_times.residual_evaluation_s;
+    totals.solve_times.jacobian_evaluation_s += result.report.solve_times.jacobian_evaluation_s;
+    totals.solve_times.linear_solver_s += result.report.solve_times.linear_solver_s;
+    totals.solve_times.other_s += result.report.solve_times.other_s;
+  }
+  FitReport& report = result.report;
+  report.noise_rounds = rounds;
+  report.iterations = totals.iterations;
+  report.solves = totals.solves;
+  report.solve_time_s = totals.solve_time_s;
+  report.solve_times = totals.solve_times;
+  report.initial_cost = totals.initial_cost;  // of the first fit, with the given σ
+  for (SensorResidualRms& s : report.residual_rms) s.sigma_scale = sigmas.scale.at(s.sensor);
+  report.warnings = noise_model_warnings(report.residual_rms);
+  return result;
+}
+
 }  // namespace
 
 FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
   const bool use_imu = options.imu.has_value();
   if (input.poses.empty() && (!use_imu || input.imu.empty())) {
     throw InvalidArgument(use_imu ? "no measurements: the pose and IMU lists are both empty"
-                                  : "no measurements: the pose list is empty (and FitOptions::imu is not set)");
+                                  : "no measurements: the pose list is empty (and no IMU options are set)");
   }
   if (use_imu && input.imu.empty()) {
-    throw InvalidArgument("FitOptions::imu is set but the IMU list is empty");
+    throw InvalidArgument("IMU options are set but the IMU list is empty");
   }
   if (!use_imu && !input.imu.empty()) {
     throw InvalidArgument("FitInput has " + std::to_string(input.imu.size()) +
-                          " IMU samples but FitOptions::imu is not set; set it (the IMU noise) or pass no IMU samples");
+                          " IMU samples but no IMU options are set; give them (at least the IMU noise) or pass no IMU "
+                          "samples");
   }
   check_options(options, !input.poses.empty());
 
@@ -335,6 +422,8 @@ FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
                           std::to_string(requested_end) + "] ns");
   }
   p.imu_only = p.poses.empty();
+  find_gaps(p.poses, "poses", p.gaps);
+  find_gaps(p.imu, "imu", p.gaps);
 
   // Initial control points: interpolated poses, or the integrated gyroscope (minus its bias).
   if (!p.imu_only) {
@@ -352,7 +441,8 @@ FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
                    has_position && options.imu && options.imu->use_accelerometer);
   }
 
-  return fit_function(options.model, options.order)(p, options);
+  const FitFunction fit = fit_function(options.model, options.order);
+  return options.estimate_noise ? fit_with_estimated_noise(fit, p, options) : fit(p, options);
 }
 
 }  // namespace liespline

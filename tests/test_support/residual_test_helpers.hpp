@@ -45,12 +45,21 @@ using PoseModels = ::testing::Types<SplitPoseModel<4>, SplitPoseModel<5>, SplitP
 /// (split K = 4, the fitter's default; SE(3) K = 6, the widest Jets). The twin is the same template
 /// for every K, while its Jet instantiations were most of the compile time of test_residuals and
 /// test_imu_residuals (208 s and 154 s at -O2, more under the sanitizers, for 80 and 30 of them).
+/// With LIESPLINE_TEST_FEWER_ORDERS (the sanitizer suite) there is no twin at all: its Jet
+/// arithmetic is what the scalar_types label stands for (scripts/test), and it was still two
+/// thirds of these files' compile time there (143 s and 96 s for the two models).
+#ifdef LIESPLINE_TEST_FEWER_ORDERS
+inline constexpr bool kAutodiffTwins = false;
+#else
+inline constexpr bool kAutodiffTwins = true;
+#endif
 template <class Model>
 inline constexpr Autodiff autodiff_twin_for =
-    Model::order == (std::is_same_v<Model, SplitPoseModel<Model::order>> ? 4 : 6) ? Autodiff::kDynamic : Autodiff::kNone;
-static_assert(autodiff_twin_for<SplitPoseModel<4>> == Autodiff::kDynamic &&
-              autodiff_twin_for<SE3PoseModel<6>> == Autodiff::kDynamic &&
-              autodiff_twin_for<SplitPoseModel<6>> == Autodiff::kNone && autodiff_twin_for<SE3PoseModel<4>> == Autodiff::kNone);
+    kAutodiffTwins && Model::order == (std::is_same_v<Model, SplitPoseModel<Model::order>> ? 4 : 6) ? Autodiff::kDynamic
+                                                                                                  : Autodiff::kNone;
+static_assert(!kAutodiffTwins || (autodiff_twin_for<SplitPoseModel<4>> == Autodiff::kDynamic &&
+                                  autodiff_twin_for<SE3PoseModel<6>> == Autodiff::kDynamic));
+static_assert(autodiff_twin_for<SplitPoseModel<6>> == Autodiff::kNone && autodiff_twin_for<SE3PoseModel<4>> == Autodiff::kNone);
 
 inline constexpr ResidualOptions kTimeOffset{.estimate_time_offset = true};
 

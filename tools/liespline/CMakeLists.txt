@@ -21,8 +21,6 @@ add_executable(liespline
   output_file.cpp
   sample_times.cpp)
 target_link_libraries(liespline PRIVATE liespline::fit liespline::io CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_precompile_headers(liespline PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <Eigen/Core> <Eigen/Geometry> <string>
-  <vector>)
 target_compile_definitions(liespline PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}"
   LIESPLINE_SOURCE_PLOTS_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py")
 install(TARGETS liespline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

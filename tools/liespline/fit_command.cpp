@@ -59,6 +59,7 @@ struct FitCommandOptions {
   double from_s = 0.0;
   std::optional<double> duration_s;
   bool quiet = false;
+  bool estimate_noise = false;
 };
 
 PoseFormat pose_format(const std::string& name) {
@@ -101,6 +102,7 @@ void run_fit(const FitCommandOptions& o) {
   FitOptions options;
   options.model = o.model;
   options.order = o.order;
+  options.estimate_noise = o.estimate_noise;
   options.knot_spacing_ns = seconds_option_to_ns(o.knot_spacing_s, "--knot-spacing");
   options.pose_noise = {o.position_sigma_m, o.rotation_sigma_rad};
   options.duplicates = read_options.duplicates;
@@ -316,6 +318,9 @@ void add_fit_command(CLI::App& app) {
       ->delimiter(',')
       ->check(positive_number())
       ->capture_default_str();
+  fit->add_flag("--estimate-noise", o->estimate_noise,
+                "estimate each sensor's noise level (position, rotation, gyroscope, accelerometer) from its "
+                "residuals, re-fitting until the scales settle; the report gives each sensor's scale");
   add_choice_option(fit, o->loss, "robust loss on the measurements");
   fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")
       ->check(positive_number())

@@ -185,8 +185,16 @@ struct FitOptions {
   double function_tolerance = 1e-8;   ///< Ceres: |Δcost|/cost
   double gradient_tolerance = 1e-10;  ///< Ceres: max-norm of the projected gradient
   double parameter_tolerance = 1e-8;  ///< Ceres: |Δx|/(|x| + tol)
+  /// Estimate each sensor's noise level from the data: re-fit with every sensor's σ (position,
+  /// rotation, gyroscope, accelerometer; the IMU's white-noise densities) scaled by its normalised
+  /// residual RMS until no scale changes by more than 2 % (at most kMaxNoiseRounds fits). The
+  /// report gives the scales (SensorResidualRms::sigma_scale); docs/fitting.md has the method.
+  bool estimate_noise = false;
   std::function<void(const FitProgress&)> progress;  ///< called once per solver iteration
 };
+
+/// The most fits FitOptions::estimate_noise makes.
+inline constexpr int kMaxNoiseRounds = 8;
 
 /// Measurements, each list sorted by strictly increasing time (equal times: FitOptions::duplicates),
 /// all values finite. Rotations are SO3d, unit by construction; the fitter re-checks the norm.
@@ -209,8 +217,13 @@ struct SensorResidualRms {
   /// Correlation of consecutive residuals: near 0 (±1/√count) for white noise, near 1 when the
   /// residual is unmodelled motion (knots too coarse) or a clock offset.
   Eigen::Vector3d lag1_correlation = Eigen::Vector3d::Zero();
+  /// 1.4826·median|residual/σ|: the normalised RMS that Gaussian residuals would have, from their
+  /// bulk alone (outliers do not move it). Near normalised_rms for Gaussian residuals.
+  Eigen::Vector3d normalised_robust_scale = Eigen::Vector3d::Zero();
   /// Share of the measurements with a component beyond kOutlierSigmas·σ (Gaussian noise: < 1e-5).
   double outlier_fraction = 0.0;
+  /// sigma / the σ given in FitOptions: 1, or the scale FitOptions::estimate_noise found.
+  double sigma_scale = 1.0;
 };
 
 /// A residual component beyond this many σ counts towards SensorResidualRms::outlier_fraction.
@@ -224,6 +237,17 @@ struct FitWarning {
   std::string message;  ///< what was measured, the likely cause and what to try
 };
 
+/// A stretch without measurements in one list: consecutive samples more than kGapFactor times the
+/// list's median sampling period apart.
+struct MeasurementGap {
+  std::string list;      ///< "poses" or "imu"
+  TimeNs begin_ns = 0;   ///< the last sample before the gap
+  TimeNs end_ns = 0;     ///< the first sample after it
+};
+
+/// Consecutive samples further apart than this many median sampling periods leave a gap.
+inline constexpr double kGapFactor = 5.0;
+
 /// Where Ceres spent a solve's time (sums over all solves) [s], from ceres::Solver::Summary.
 struct SolveTimes {
   double residual_evaluation_s = 0.0;  ///< residuals alone (line searches, cost checks of a step)
@@ -235,6 +259,8 @@ struct SolveTimes {
 struct FitReport {
   int iterations = 0;            ///< LM iterations (all solves, if the time offset needed re-solves)
   int solves = 0;                ///< Ceres solves: 1, more when τ moved measurements across knots
+                                 ///< or FitOptions::estimate_noise re-fitted
+  int noise_rounds = 0;          ///< fits made by FitOptions::estimate_noise (0 when it is off)
   double solve_time_s = 0.0;     ///< Ceres total time (all solves) [s]
   SolveTimes solve_times;        ///< solve_time_s broken down
   double initial_cost = 0.0;     ///< ½‖r‖² at the start (of the first solve)
@@ -243,6 +269,7 @@ struct FitReport {
   bool converged = false;        ///< Ceres CONVERGENCE (false: iteration limit or failure)
   std::vector<SensorResidualRms> residual_rms;  ///< one entry per sensor used
   std::vector<FitWarning> warnings;             ///< sensors far from their noise model (noise_model_warnings)
+  std::vector<MeasurementGap> gaps;             ///< in the measurements used, in time order per list
   /// Constant bias, or the time average of the bias spline [rad/s], [m/s²] (IMU frame).
   std::optional<Eigen::Vector3d> gyroscope_bias, accelerometer_bias;
   std::optional<Eigen::Vector3d> gravity;      ///< world gravity g [m/s²] (accelerometer used)
@@ -292,10 +319,13 @@ class MeasurementOutOfRange : public OutOfRange {
 ///         outside the interval with OutOfRangePolicy::kThrow.
 FitResult fit_trajectory(const FitInput& input, const FitOptions& options);
 
-/// The warnings for the sensors of `residuals` whose normalised RMS (on some axis) is above
+/// The warnings for the sensors of `residuals` whose σ was estimated (sigma_scale ≠ 1) at more than
+/// kNoiseModelFactor times, or less than 1/kNoiseModelFactor of, the given σ; for the others, those
+/// whose normalised RMS (on some axis) is above
 /// kNoiseModelFactor or below 1/kNoiseModelFactor, each naming the likely cause: correlated
-/// residuals (lag-1 correlation > 0.5: knots too coarse, or a time offset), outliers (more than 1%
-/// beyond kOutlierSigmas·σ), or white residuals at the wrong level (the stated noise is off).
+/// residuals (lag-1 correlation > 0.5: knots too coarse, or a time offset), outliers (the bulk,
+/// normalised_robust_scale, within the factor, with more than 1% beyond kOutlierSigmas·σ), or
+/// white residuals at the wrong level (the stated noise is off).
 std::vector<FitWarning> noise_model_warnings(const std::vector<SensorResidualRms>& residuals);
 
 /// Human-readable report (the CLI's default output), one item a line, with the solve time's breakdown.
