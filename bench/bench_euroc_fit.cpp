@@ -71,6 +71,7 @@ const std::optional<EurocProblem>& euroc_problem() {
     p.options.out_of_range = OutOfRangePolicy::kDrop;
     p.options.pose_noise = {0.001, 0.001};
     p.options.imu = ImuFitOptions{.noise = io::read_imu_noise(dir / "imu0_sensor.yaml")};
+    p.options.estimate_noise = false;  // one solve per run: the benchmark compares the solve itself
     p.options.threads = 1;
     p.options.max_iterations = 50;
     return p;

@@ -102,6 +102,7 @@ if(TARGET liespline::fit)
   liespline_add_test(test_fitter liespline::fit LABEL fit)
   liespline_add_test(test_fitter_input liespline::fit GTest::gmock nlohmann_json::nlohmann_json LABEL fit)
   liespline_add_test(test_fit_real_data liespline::fit LABEL fit)
+  liespline_add_test(test_fit_defaults liespline::fit GTest::gmock LABEL fit)
 endif()
 
 # Sanitizer and unoptimised builds run 5-20x slower: the fitting tests then fit shorter excerpts
@@ -113,6 +114,7 @@ function(liespline_short_fits_in_slow_builds name)
 endfunction()
 liespline_short_fits_in_slow_builds(test_fit_real_data)
 liespline_short_fits_in_slow_builds(test_fitter)
+liespline_short_fits_in_slow_builds(test_fit_defaults)
 
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
 liespline_add_test(test_simulation LABEL numerics)

@@ -81,7 +81,9 @@ TEST_F(Fit, EveryPoseFormatAndTheImuRoundTripThroughTheTool) {
                           quoted(dir_ / "poses.csv"));
   ASSERT_EQ(csv.status, 0) << csv.err;
 
-  const std::string common = " --knot-spacing 0.1 --order 4 --position-sigma 0.001 --rotation-sigma 0.001 --quiet";
+  // The given σ are the noise model (the bound below derives from them): --no-estimate-noise.
+  const std::string common =
+      " --knot-spacing 0.1 --order 4 --position-sigma 0.001 --rotation-sigma 0.001 --no-estimate-noise --quiet";
   double x_norm_sq = 0.0;
   for (std::size_t m = 0; m < truth.num_control_points(); ++m) x_norm_sq += truth.control_point_parameters(m).squaredNorm();
   constexpr double kParameterTolerance = 1e-8;  // FitOptions' default, which the tool uses
@@ -149,6 +151,10 @@ TEST_F(Fit, EurocV101PosesAndImuEvaluateBackToTheGroundTruth) {
   const auto j = nlohmann::json::parse(read_text(report));
   EXPECT_EQ(j["input"]["poses_read"], 28712);
   EXPECT_EQ(j["input"]["imu_read"], 29120);
+  // The IMU outside the 10 s window is left out and counted (about 27 000 of the 29 120).
+  EXPECT_GT(j["input"]["imu_outside_window"].get<std::size_t>(), 25000u);
+  EXPECT_EQ(j["input"]["imu_outside_window"], j["fit"]["dropped_imu"]);
+  EXPECT_EQ(j["input"]["imu_used"].get<std::size_t>() + j["input"]["imu_outside_window"].get<std::size_t>(), 29120u);
   EXPECT_TRUE(j["fit"]["converged"].get<bool>()) << j["fit"]["termination"];
   // The ground truth poses of the window, and the fit evaluated at their times as TUM.
   io::ReadOptions rounded;
@@ -234,15 +240,17 @@ TEST_F(Fit, ProgressLinesOnlyOnATerminalAndQuietSilencesEverything) {
   ASSERT_EQ(sim.status, 0) << sim.err;
   const std::string poses = "fit --poses " + quoted(dir_ / "s" / "poses_tum.txt") + " --out " + quoted(dir_ / "o.json");
   // A fit far from its noise model warns on stderr, with --quiet too: fit's default σ (10 mm,
-  // 10 mrad) is ten times simulate's noise (1 mm, 1 mrad).
-  const ToolRun pessimistic = run(poses + " --quiet");
+  // 10 mrad), taken as the noise model with --no-estimate-noise, is ten times simulate's noise
+  // (1 mm, 1 mrad).
+  const ToolRun pessimistic = run(poses + " --quiet --no-estimate-noise");
   EXPECT_EQ(pessimistic.status, 0);
   EXPECT_EQ(pessimistic.out, "");
   EXPECT_EQ(pessimistic.err.find("liespline fit: warning: position: residual RMS 0."), 0u) << pessimistic.err;
   EXPECT_NE(pessimistic.err.find("liespline fit: warning: rotation: residual RMS 0."), std::string::npos);
   EXPECT_NE(pessimistic.err.find("σ is too large for these data"), std::string::npos) << pessimistic.err;
-  // --estimate-noise weights the poses by their own scatter and says how far the given σ was off.
-  const ToolRun estimated = run(poses + " --estimate-noise --report-json " + quoted(dir_ / "noise.json"));
+  // By default (--estimate-noise) the poses are weighted by their own scatter, and the warning says
+  // how far the given σ was off.
+  const ToolRun estimated = run(poses + " --report-json " + quoted(dir_ / "noise.json"));
   ASSERT_EQ(estimated.status, 0) << estimated.err;
   EXPECT_EQ(estimated.err.find("liespline fit: warning: position: noise estimated at 0."), 0u) << estimated.err;
   EXPECT_NE(estimated.err.find("× the given σ"), std::string::npos) << estimated.err;
@@ -435,6 +443,7 @@ TEST_F(Fit, BadOptions) {
   }
   expect_rejected("--knot-spacing 0", 2, "--knot-spacing: 0 is invalid; it must be finite and > 0");
   expect_rejected("--knot-spacing -0.1", 2, "--knot-spacing: -0.1 is invalid");
+  expect_rejected("--knot-spacing automatic", 2, "--knot-spacing: 'automatic' is not a number");
   expect_rejected("--threads 0", 2, "--threads: 0 is invalid; it must be in [1, 1024]");
   expect_rejected("--max-iterations 0", 2, "--max-iterations: 0 is invalid");
   expect_rejected("--position-sigma 0", 2, "--position-sigma: 0 is invalid");

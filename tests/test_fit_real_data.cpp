@@ -102,6 +102,7 @@ FitOptions window_fit_options(int order, TimeNs knot_spacing_ns, TimeNs begin, T
   options.interval_end_ns = end;
   options.out_of_range = OutOfRangePolicy::kDrop;
   options.pose_noise = pose_noise;
+  options.estimate_noise = false;  // the bounds derive from the σ given here
   return options;
 }
 
@@ -372,8 +373,11 @@ TEST(RealDataFit, TumFr2DeskDuplicateIsNamedAndGapsAreBridged) {
   const TimeNs begin = kShort ? gap_begin - 3 * kSecond : read.samples.front().t_ns;
   const TimeNs end = kShort ? gap_begin + 15 * kSecond : read.samples.back().t_ns;
   FitOptions options = window_fit_options(4, 100'000'000, begin, end, {0.001, 0.002});
-  // Without the prior the knots inside the gaps have no data: named as too few measurements.
+  // Without a prior, and with the default bridging turned off, the knots inside the gaps have no
+  // data: named as too few measurements.
+  options.bridge_gaps = false;
   EXPECT_THROW(fit_trajectory({read.samples, {}}, options), InvalidArgument);
+  options.bridge_gaps = true;
   options.smoothness = SmoothnessPrior{.derivative = 3, .rotation_density = 1.0, .position_density = 1.0};
   const FitResult fit = fit_and_print("TUM fr2/desk poses, jerk prior", {read.samples, {}}, options);
   ASSERT_TRUE(fit.report.converged) << fit.report.termination;
@@ -416,7 +420,7 @@ TEST(RealDataFit, TumFr2DeskDuplicateIsNamedAndGapsAreBridged) {
     ASSERT_TRUE(k.position.allFinite() && k.world_linear_acceleration.allFinite()) << t;
     max_gap_acceleration = std::max(max_gap_acceleration, k.world_linear_acceleration.norm());
   }
-  const double dt_s = 1e-9 * static_cast<double>(options.knot_spacing_ns);
+  const double dt_s = ns_to_seconds(fit.report.dt_ns);
   const double bridge_bound = dt_s / std::sqrt(12.0) * std::sqrt(snap_sq_integral) * std::pow(T, 2.5) / std::sqrt(20.0);
   std::cout << "fr2/desk: bridge vs minimum-jerk quintic " << max_bridge_error << " m (bound " << bridge_bound << " m)\n";
   EXPECT_LT(max_bridge_error, bridge_bound);

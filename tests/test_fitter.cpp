@@ -19,6 +19,9 @@
 // |g|·σ_r/√N_p + σ_ad/√N_imu ≈ 1.4e-3 m/s², the same Monte Carlo gives per-axis standard
 // deviations up to 3.5e-3 m/s² and a gravity tilt of 4.8e-4 rad RMS (all models and orders). The
 // bounds are 5σ: 5·σ_bg, 5 × 3.6e-3 m/s² and 5 × 5e-4 rad.
+//
+// Every fit here uses the σ it gives (estimate_noise = false, not the default), since the bounds
+// derive from them; FitOptions::estimate_noise has its own test below.
 
 #include <gtest/gtest.h>
 
@@ -155,6 +158,7 @@ void recovers_truth(TrajectoryModel model) {
   const FitInput input = simulate<K>(truth, joint, true, rng);
 
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.model = model;
   options.order = K;
   options.knot_spacing_ns = kDt;
@@ -254,6 +258,7 @@ TEST(SimulatedFit, PosesOnlySplitFitMatchesTheTruthWithinFiveSigma) {
   const Truth truth = random_truth(n, rng);
   const FitInput input = simulate<K>(truth, false, false, rng);
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.order = K;
   options.knot_spacing_ns = kDt;
   options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
@@ -275,6 +280,7 @@ TEST(SimulatedFit, PosesOnlySplitFitMatchesTheTruthWithinFiveSigma) {
 
 FitOptions small_problem_options(TrajectoryModel model, JacobianMode mode) {
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.model = model;
   options.order = 4;
   options.knot_spacing_ns = kDt;
@@ -390,6 +396,7 @@ TEST(SimulatedFit, RecoversImuTimeOffsetAndImuRotation) {
     s.accel = R_BI.inverse().act(s.accel - kAccelBias) + kAccelBias;
   }
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.order = K;
   options.knot_spacing_ns = kDt;
   options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
@@ -403,9 +410,14 @@ TEST(SimulatedFit, RecoversImuTimeOffsetAndImuRotation) {
   const FitReport& r = fit.report;
   std::cout << format_report(r);
   ASSERT_TRUE(r.converged && r.imu_time_offset_s && r.imu_to_body);
-  EXPECT_GT(r.solves, 1);
-  EXPECT_GT(r.imu_outside_time_offset_margin, 0u);  // the samples within 20 ms of the ends
+  EXPECT_GT(r.solves, 1);  // held, then free
+  // Started from the fit without the offset, on the same residuals: its cost can only go down.
+  ASSERT_TRUE(r.final_cost_without_time_offset);
+  EXPECT_LT(r.final_cost, *r.final_cost_without_time_offset);
   EXPECT_NEAR(*r.imu_time_offset_s, tau, 2e-4);
+  ASSERT_TRUE(r.imu_time_offset_sigma_s);
+  EXPECT_GT(*r.imu_time_offset_sigma_s, 0.0);
+  EXPECT_LT(std::abs(*r.imu_time_offset_s - tau), 3.0 * *r.imu_time_offset_sigma_s);
   EXPECT_LT((R_BI.inverse() * *r.imu_to_body).log().norm(), 2e-3);
 }
 
@@ -417,6 +429,7 @@ TEST(SimulatedFit, RandomWalkBiasSplineFollowsAConstantBias) {
   const Truth truth = random_truth(40 + K - 1, rng);
   const FitInput input = simulate<K>(truth, false, true, rng);
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.order = K;
   options.knot_spacing_ns = kDt;
   options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
@@ -483,6 +496,7 @@ TEST(NoiseModelWarnings, CoarseKnotsAreNamed) {
   const Truth truth = random_truth(24, rng);  // 2 s of motion on 0.1 s knots
   const FitInput input = simulate<4>(truth, false, false, rng);
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.order = 4;
   options.knot_spacing_ns = 4 * kDt;
   options.pose_noise = {kPoseSigmaP, kPoseSigmaR};
@@ -507,6 +521,7 @@ TEST(NoiseModelWarnings, EstimatedNoiseMatchesTheSimulatedOne) {
   const Truth truth = random_truth(20 + 3, rng);
   const FitInput input = simulate<4>(truth, false, true, rng);
   FitOptions options;
+  options.estimate_noise = false;  // the given σ are the noise model here
   options.order = 4;
   options.knot_spacing_ns = kDt;
   options.pose_noise = {10.0 * kPoseSigmaP, kPoseSigmaR};

@@ -144,8 +144,9 @@ TEST(FitterInput, MeasurementsOutsideTheIntervalThrowOrAreDroppedAndCounted) {
   EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(input, options); }), HasSubstr("no measurements inside"));
 }
 
-// A gap: poses at 100 Hz over [0, 1] s and [1.5, 2.5] s. The error for the empty knots names it
-// and the prior; with the prior the fit bridges it and reports it (text and JSON).
+// A gap: poses at 100 Hz over [0, 1] s and [1.5, 2.5] s. Without the default bridging the error
+// for the empty knots names it and the prior; with the prior, or by default, the fit bridges it
+// and reports it (text and JSON).
 TEST(FitterInput, GapsAreNamedAndReported) {
   FitInput input;
   for (TimeNs t = 0; t <= 2500 * kMs; t += 10 * kMs) {
@@ -155,10 +156,17 @@ TEST(FitterInput, GapsAreNamedAndReported) {
   }
   FitOptions options;
   options.knot_spacing_ns = 100 * kMs;
+  options.bridge_gaps = false;
   EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(input, options); }),
               AllOf(HasSubstr("has no measurement"),
                     HasSubstr("1 gap(s); the longest: poses from 1000000000 to 1500000000 ns (0.5 s)"),
-                    HasSubstr("smoothness prior (acceleration) bridges gaps")));
+                    HasSubstr("A smoothness prior (--smoothness acceleration) bridges gaps")));
+  options.bridge_gaps = true;
+  const FitReport bridged = fit_trajectory(input, options).report;
+  ASSERT_TRUE(bridged.converged);
+  ASSERT_TRUE(bridged.bridging_prior);
+  EXPECT_THAT(format_report(bridged), HasSubstr("gaps bridged: acceleration prior"));
+  EXPECT_EQ(nlohmann::json::parse(report_to_json(bridged))["bridging_prior"]["derivative"], 2);
   options.smoothness = SmoothnessPrior{};
   const FitReport r = fit_trajectory(input, options).report;
   ASSERT_TRUE(r.converged);
@@ -175,17 +183,25 @@ TEST(FitterInput, GapsAreNamedAndReported) {
   EXPECT_TRUE(fit_trajectory(input, options).report.gaps.empty());
 }
 
+// Five poses 0.5 s apart on 0.1 s knots: control point 1 (support (−0.2, 0.2) s) has no pose of
+// its own once control point 0 took the one at 0 (Schoenberg–Whitney). Three poses are fewer than
+// the 4 an order-4 spline needs at all.
 TEST(FitterInput, TooFewMeasurementsForTheKnotsNameTheControlPoint) {
   FitInput input;
-  for (int n = 0; n < 3; ++n) input.poses.push_back({n * 500 * kMs, SO3d(), Eigen::Vector3d::Zero()});
+  for (int n = 0; n < 5; ++n) input.poses.push_back({n * 500 * kMs, SO3d(), Eigen::Vector3d::Zero()});
   FitOptions options;
   options.knot_spacing_ns = 100 * kMs;
+  options.bridge_gaps = false;
   const std::string message = message_of<InvalidArgument>([&] { fit_trajectory(input, options); });
-  EXPECT_THAT(message, AllOf(HasSubstr("too few measurements"), HasSubstr("control point 4 of 13"),
-                             HasSubstr("support [100000000, 500000000] ns")));
+  EXPECT_THAT(message, AllOf(HasSubstr("too few measurements"), HasSubstr("control point 1 of 23"),
+                             HasSubstr("support within the interval: [0, 200000000] ns")));
   // A smoothness prior bridges the empty segments.
   options.smoothness = SmoothnessPrior{};
   EXPECT_TRUE(fit_trajectory(input, options).report.converged);
+  input.poses.resize(3);
+  options.smoothness.reset();
+  EXPECT_THAT(message_of<InvalidArgument>([&] { fit_trajectory(input, options); }),
+              AllOf(HasSubstr("4 distinct times or more"), HasSubstr("there are 3")));
 }
 
 TEST(FitterInput, UnsupportedOrdersAndModesNameTheRange) {
@@ -288,7 +304,9 @@ TEST(FitterInput, ProgressCallbackSeesEveryIterationAndItsExceptionPropagates) {
   options.progress = [&](const FitProgress& p) { seen.push_back(p); };
   const FitResult fit = fit_trajectory(clean_input(), options);
   ASSERT_FALSE(seen.empty());
-  EXPECT_EQ(static_cast<int>(seen.size()), fit.report.iterations + 1);  // Ceres reports iteration 0 too
+  // Every solve (the knot-spacing trials and the noise rounds too) reports its iteration 0 as well.
+  EXPECT_EQ(static_cast<int>(seen.size()), fit.report.iterations + fit.report.solves);
+  EXPECT_GT(fit.report.solves, 1);
   EXPECT_EQ(seen.front().iteration, 0);
   EXPECT_DOUBLE_EQ(seen.back().cost, fit.report.final_cost);
   options.progress = [](const FitProgress&) { throw std::runtime_error("stop here"); };

@@ -102,10 +102,12 @@ TEST(ResidualInput, TimeOutsideTheSplineIsOutOfRange) {
   const std::string message = message_of<OutOfRange>([&] { locate(spline, 3'000'000'001); });
   EXPECT_THAT(message, HasSubstr("3000000001"));
   EXPECT_THAT(message, HasSubstr("[0, 3000000000]"));
+  // Up to one knot interval past its ends a segment continues (locate_continued); beyond, no.
+  EXPECT_NO_THROW((SplineValueResidual<SO3d, 4>(SegmentLocation{0, 1.5, 1.0}, SO3d(), Eigen::Matrix3d::Identity())));
   EXPECT_THAT(message_of<InvalidArgument>([] {
-                SplineValueResidual<SO3d, 4>(SegmentLocation{0, 1.5, 1.0}, SO3d(), Eigen::Matrix3d::Identity());
+                SplineValueResidual<SO3d, 4>(SegmentLocation{0, 2.5, 1.0}, SO3d(), Eigen::Matrix3d::Identity());
               }),
-              HasSubstr("u = 1.5"));
+              HasSubstr("u = 2.5"));
 }
 
 TEST(ResidualInput, InvalidParameterBlockMakesEvaluateFailInsteadOfThrowing) {

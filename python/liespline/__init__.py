@@ -43,7 +43,8 @@ from ._core import (
 )
 
 try:  # built when the C++ Ceres layer (liespline::fit) is
-    from ._core import (FIT_CHOICES, FitReport, FitWarning, MeasurementGap, SensorResidualRms, SolveTimes,
+    from ._core import (FIT_CHOICES, FitReport, FitWarning, KnotSpacingTrial, MeasurementGap, SensorResidualRms,
+                        SmoothnessPrior, SolveTimes,
                         fit_trajectory)
 except ImportError:  # pragma: no cover - depends on the build
     pass
@@ -70,5 +71,6 @@ __all__ = [
     "read_tum_trajectory",
 ]
 if "fit_trajectory" in globals():
-    __all__ += ["FIT_CHOICES", "FitReport", "FitWarning", "MeasurementGap", "SensorResidualRms", "SolveTimes",
+    __all__ += ["FIT_CHOICES", "FitReport", "FitWarning", "KnotSpacingTrial", "MeasurementGap", "SensorResidualRms",
+                "SmoothnessPrior", "SolveTimes",
                 "fit_trajectory"]

@@ -180,6 +180,21 @@ class FitWarning:
     sensor: str
     message: str
 
+class SmoothnessPrior:
+    """A smoothness prior as the fit used it. Read-only attributes."""
+    derivative: int
+    rotation_density: float
+    position_density: float
+    rate_hz: float
+
+class KnotSpacingTrial:
+    """One fit of the automatic knot-spacing search (every other measurement; residuals at the
+    others). Read-only attributes."""
+    dt_ns: int
+    held_out: list[SensorResidualRms]
+    score: float
+    chosen: bool
+
 class FitReport:
     """The report of fit_trajectory: C++ FitReport's fields and the bias splines. Vectors are (3,)
     arrays, imu_to_body a (4,) [qx, qy, qz, qw] array; what was not estimated is None.
@@ -199,13 +214,17 @@ class FitReport:
     gyroscope_bias: Optional[FloatArray]
     accelerometer_bias: Optional[FloatArray]
     gravity: Optional[FloatArray]
+    knot_spacing_trials: list[KnotSpacingTrial]
+    knot_spacing_choice: str
+    bridging_prior: Optional[SmoothnessPrior]
     imu_time_offset_s: Optional[float]
+    imu_time_offset_sigma_s: Optional[float]
+    final_cost_without_time_offset: Optional[float]
     imu_to_body: Optional[FloatArray]
     dropped_poses: int
     dropped_imu: int
     duplicate_poses: int
     duplicate_imu: int
-    imu_outside_time_offset_margin: int
     t_min_ns: int
     t_max_ns: int
     dt_ns: int
@@ -224,7 +243,7 @@ def fit_trajectory(
     *,
     model: str = "split",
     order: int = 4,
-    knot_spacing_ns: int = 100_000_000,
+    knot_spacing_ns: Optional[int] = None,
     interval_begin_ns: Optional[int] = None,
     interval_end_ns: Optional[int] = None,
     out_of_range: str = "throw",
@@ -245,6 +264,7 @@ def fit_trajectory(
     gradient_tolerance: float = 1e-10,
     parameter_tolerance: float = 1e-8,
     estimate_noise: bool = False,
+    bridge_gaps: bool = True,
     progress: Optional[Callable[[dict[str, Any]], None]] = None,
 ) -> Tuple[Spline, FitReport]:
     """Fits a spline trajectory (Ceres, C++); returns the spline and its FitReport. Choices are

@@ -234,7 +234,10 @@ liespline.FIT_CHOICES (the CLI's names too):
   model            )" + quoted_names<TrajectoryModel>() + R"(: R^3 x SO(3), joint SE(3), orientation only
   order            spline order K: )" + order_range(kMinFitOrder, kMaxFitOrder) + R"( analytic, )" +
          order_range(kMinAutodiffFitOrder, kMaxAutodiffFitOrder) + R"( with jacobians='autodiff'
-  knot_spacing_ns  knot spacing dt in int ns
+  knot_spacing_ns  None (default): chosen from the data by held-out residuals (report.knot_spacing_choice);
+                   or the largest knot spacing in int ns (shortened so whole segments span the data)
+  bridge_gaps      where a gap leaves knots without measurements, add a weak acceleration prior
+                   with densities from the data (report.bridging_prior); False: such gaps raise
   interval_begin_ns, interval_end_ns   the spline's interval (default: the measurements')
   out_of_range     )" + quoted_names<OutOfRangePolicy>() + R"( (OutOfRangeError naming the list and index; dropped and counted)
   duplicates       )" + quoted_names<io::DuplicatePolicy>() + R"( for equal consecutive time stamps
@@ -287,7 +290,8 @@ void bind_fit(py::module_& m) {
          double position_sigma_m, double rotation_sigma_rad, bool use_pose_rotation, bool use_pose_position,
          py::handle imu_options, py::handle smoothness, py::handle jacobians, py::handle residual_blocks,
          py::handle loss, double loss_scale, int threads, int max_iterations, double function_tolerance,
-         double gradient_tolerance, double parameter_tolerance, bool estimate_noise, py::handle progress) {
+         double gradient_tolerance, double parameter_tolerance, bool estimate_noise, bool bridge_gaps,
+         py::handle progress) {
         FitInput input;
         if (!poses.is_none()) input.poses = parse_poses(poses);
         if (!imu.is_none()) input.imu = parse_imu(imu);
@@ -295,7 +299,8 @@ void bind_fit(py::module_& m) {
         FitOptions o;
         o.model = as_choice<TrajectoryModel>(model, "model");
         o.order = order;
-        o.knot_spacing_ns = as_int64(knot_spacing_ns, "knot_spacing_ns");
+        if (!knot_spacing_ns.is_none()) o.knot_spacing_ns = as_int64(knot_spacing_ns, "knot_spacing_ns");
+        o.bridge_gaps = bridge_gaps;
         if (!interval_begin_ns.is_none()) o.interval_begin_ns = as_int64(interval_begin_ns, "interval_begin_ns");
         if (!interval_end_ns.is_none()) o.interval_end_ns = as_int64(interval_end_ns, "interval_end_ns");
         o.out_of_range = as_choice<OutOfRangePolicy>(out_of_range, "out_of_range");
@@ -347,7 +352,7 @@ void bind_fit(py::module_& m) {
         return py::make_tuple(wrap_spline(make_spline(result.spline, Origin::kFile)), wrap_fit_report(result));
       },
       py::arg("poses") = py::none(), py::arg("imu") = py::none(), py::kw_only(), py::arg("model") = name(defaults.model),
-      py::arg("order") = defaults.order, py::arg("knot_spacing_ns") = defaults.knot_spacing_ns,
+      py::arg("order") = defaults.order, py::arg("knot_spacing_ns") = py::none(),
       py::arg("interval_begin_ns") = py::none(), py::arg("interval_end_ns") = py::none(),
       py::arg("out_of_range") = name(defaults.out_of_range), py::arg("duplicates") = name(defaults.duplicates),
       py::arg("position_sigma_m") = defaults.pose_noise.position_sigma_m,
@@ -361,7 +366,8 @@ void bind_fit(py::module_& m) {
       py::arg("function_tolerance") = defaults.function_tolerance,
       py::arg("gradient_tolerance") = defaults.gradient_tolerance,
       py::arg("parameter_tolerance") = defaults.parameter_tolerance,
-      py::arg("estimate_noise") = defaults.estimate_noise, py::arg("progress") = py::none(),
+      py::arg("estimate_noise") = defaults.estimate_noise, py::arg("bridge_gaps") = defaults.bridge_gaps,
+      py::arg("progress") = py::none(),
       fit_doc().c_str());
 }
 

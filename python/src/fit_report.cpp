@@ -109,13 +109,35 @@ void bind_fit_report(py::module_& m) {
                ", end_ns=" + std::to_string(g.end_ns) + ")";
       });
 
+  py::class_<SmoothnessPrior>(m, "SmoothnessPrior", "A smoothness prior (C++ SmoothnessPrior), as the fit used it.")
+      .def_readonly("derivative", &SmoothnessPrior::derivative, "2 (acceleration) or 3 (jerk)")
+      .def_readonly("rotation_density", &SmoothnessPrior::rotation_density, "[rad/s^n*sqrt(s)]")
+      .def_readonly("position_density", &SmoothnessPrior::position_density, "[m/s^n*sqrt(s)]")
+      .def_readonly("rate_hz", &SmoothnessPrior::rate_hz, "prior samples per second; 0: four per knot interval")
+      .def("__repr__", [](const SmoothnessPrior& p) {
+        return "SmoothnessPrior(derivative=" + std::to_string(p.derivative) + ", rotation_density=" +
+               std::to_string(p.rotation_density) + ", position_density=" + std::to_string(p.position_density) + ")";
+      });
+
+  py::class_<KnotSpacingTrial>(m, "KnotSpacingTrial",
+                               "One fit of the automatic knot-spacing search, on every other measurement, with "
+                               "the residuals at those left out.")
+      .def_readonly("dt_ns", &KnotSpacingTrial::dt_ns)
+      .def_readonly("held_out", &KnotSpacingTrial::held_out, "list of SensorResidualRms at the left-out measurements")
+      .def_readonly("score", &KnotSpacingTrial::score, "mean of log(held-out normalised RMS); lower is better")
+      .def_readonly("chosen", &KnotSpacingTrial::chosen)
+      .def("__repr__", [](const KnotSpacingTrial& t) {
+        return "KnotSpacingTrial(dt_ns=" + std::to_string(t.dt_ns) + ", score=" + std::to_string(t.score) +
+               ", chosen=" + (t.chosen ? "True" : "False") + ")";
+      });
+
   py::class_<PythonFitReport>(m, "FitReport",
                               "The report of fit_trajectory: the fields of C++ FitReport (trajectory_fitter.hpp) "
                               "and the bias splines. Vectors are (3,) float64 arrays, imu_to_body a (4,) "
                               "[qx, qy, qz, qw] array; what the fit did not estimate is None.")
       .def_readonly("iterations", &FitReport::iterations, "Levenberg-Marquardt iterations (all solves)")
       .def_readonly("solves", &FitReport::solves,
-                    "Ceres solves (more than 1 when the time offset moved samples or estimate_noise re-fitted)")
+                    "Ceres solves (2 or more with the time offset: held, then free; more when estimate_noise re-fitted)")
       .def_readonly("noise_rounds", &FitReport::noise_rounds, "fits made by estimate_noise (0 when it is off)")
       .def_readonly("solve_time_s", &FitReport::solve_time_s, "Ceres total time [s]")
       .def_property_readonly("solve_times", [](const PythonFitReport& r) { return r.solve_times; },
@@ -137,7 +159,15 @@ void bind_fit_report(py::module_& m) {
                              "[m/s^2], IMU frame; None without the accelerometer")
       .def_property_readonly("gravity", [](const PythonFitReport& r) { return optional_array(r.gravity); },
                              "world gravity g [m/s^2]; None without the accelerometer")
+      .def_property_readonly("knot_spacing_trials", [](const PythonFitReport& r) { return r.knot_spacing_trials; },
+                             "list of KnotSpacingTrial, coarsest first (empty with a given knot_spacing_ns)")
+      .def_readonly("knot_spacing_choice", &FitReport::knot_spacing_choice, "why dt_ns was chosen, in words")
+      .def_readonly("bridging_prior", &FitReport::bridging_prior, "SmoothnessPrior added by bridge_gaps, or None")
       .def_readonly("imu_time_offset_s", &FitReport::imu_time_offset_s, "tau [s]; None without the IMU")
+      .def_readonly("imu_time_offset_sigma_s", &FitReport::imu_time_offset_sigma_s,
+                    "posterior sigma of tau [s]; None unless the time offset was estimated")
+      .def_readonly("final_cost_without_time_offset", &FitReport::final_cost_without_time_offset,
+                    "with the time offset estimated: the final cost with it held at its start value")
       .def_property_readonly(
           "imu_to_body",
           [](const PythonFitReport& r) {
@@ -148,7 +178,6 @@ void bind_fit_report(py::module_& m) {
       .def_readonly("dropped_imu", &FitReport::dropped_imu)
       .def_readonly("duplicate_poses", &FitReport::duplicate_poses, "skipped by duplicates='keep-first'")
       .def_readonly("duplicate_imu", &FitReport::duplicate_imu)
-      .def_readonly("imu_outside_time_offset_margin", &FitReport::imu_outside_time_offset_margin)
       .def_readonly("t_min_ns", &FitReport::t_min_ns)
       .def_readonly("t_max_ns", &FitReport::t_max_ns)
       .def_readonly("dt_ns", &FitReport::dt_ns)

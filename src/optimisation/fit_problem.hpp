@@ -4,8 +4,9 @@
 // trajectory model and the order.
 //
 // The IMU clock offset: IMU residuals are located at t + τ₀ and estimate δτ (τ = τ₀ + δτ,
-// bounded). When δτ moves a sample out of the segment it was placed in, τ₀ absorbs δτ and the
-// problem is built and solved again from the current estimate.
+// bounded). The first solve holds δτ at 0, so that the free solve starts from the minimum
+// without the offset and can only lower its cost. When δτ moves a sample out of the segment it
+// was placed in, τ₀ absorbs δτ and the problem is built and solved again from the current estimate.
 
 #include <memory>
 
@@ -25,13 +26,16 @@ class FitProblem {
   virtual bool time_offset_moved_samples() const = 0;
   /// τ₀ ← τ₀ + δτ, δτ ← 0 (before the next build).
   virtual void absorb_time_offset() = 0;
+  /// Whether the next build holds δτ constant (the first solve of a fit with the time offset).
+  virtual void hold_time_offset(bool hold) = 0;
   /// The spline, the bias splines and what only the model knows of the report (residual RMS,
-  /// biases, gravity, τ, R_BI), at the current parameter values.
-  virtual void finish(FitResult& result) const = 0;
+  /// biases, gravity, τ and its σ from `problem`, the last solve's, R_BI), at the current
+  /// parameter values; the held-out measurements' residuals.
+  virtual void finish(ceres::Problem& problem, FitOutcome& outcome) const = 0;
 };
 
 /// Solves (and re-solves for the time offset) and reports.
-FitResult run_fit(FitProblem& problem, const PreparedFit& prepared, const FitOptions& options);
+FitOutcome run_fit(FitProblem& problem, const PreparedFit& prepared, const FitOptions& options);
 
 // The trajectory models (trajectory_models.hpp).
 template <int K>
@@ -44,6 +48,6 @@ class SO3Trajectory;
 /// The fit of one trajectory model and order (problem_builder.hpp), explicitly instantiated in
 /// the generated translation units fit_<model>_order_<K>.cpp.
 template <template <int> class Trajectory, int K>
-FitResult fit_model(const PreparedFit& prepared, const FitOptions& options);
+FitOutcome fit_model(const PreparedFit& prepared, const FitOptions& options);
 
 }  // namespace liespline::fitting

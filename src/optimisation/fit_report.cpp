@@ -1,6 +1,7 @@
 // The fit report as text and as JSON: the one place that spells a FitReport out, for the CLI's
 // text output, its --report-json, demo --json and the tests.
 
+#include <cmath>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -84,6 +85,19 @@ std::string format_report(const FitReport& r) {
   out.precision(6);
   out << "spline: order " << r.order << ", " << r.num_control_points << " control points, dt " << r.dt_ns
       << " ns, interval [" << r.t_min_ns << ", " << r.t_max_ns << "] ns\n";
+  if (!r.knot_spacing_choice.empty()) {
+    out << "knot spacing: " << r.knot_spacing_choice << "\n";
+    for (const KnotSpacingTrial& trial : r.knot_spacing_trials) {
+      out << "  trial dt " << 1e-9 * static_cast<double>(trial.dt_ns) << " s" << (trial.chosen ? " (chosen)" : "")
+          << ": held-out rms/sigma";
+      for (const SensorResidualRms& s : trial.held_out) out << " " << s.sensor << " " << s.normalised_rms.norm() / std::sqrt(3.0);
+      out << "\n";
+    }
+  }
+  if (r.bridging_prior) {
+    out << "gaps bridged: acceleration prior, densities rotation " << r.bridging_prior->rotation_density
+        << " rad/s^2*sqrt(s), position " << r.bridging_prior->position_density << " m/s^2*sqrt(s)\n";
+  }
   out << "solver: " << r.iterations << " iterations in " << r.solves << " solve(s), " << r.solve_time_s << " s, "
       << (r.converged ? "converged" : "not converged") << " (" << r.termination << ")\n";
   if (r.noise_rounds > 0) out << "noise: estimated from the residuals in " << r.noise_rounds << " fits\n";
@@ -116,14 +130,18 @@ std::string format_report(const FitReport& r) {
   vec("gyroscope bias", r.gyroscope_bias, "rad/s");
   vec("accelerometer bias", r.accelerometer_bias, "m/s^2");
   vec("gravity", r.gravity, "m/s^2");
-  if (r.imu_time_offset_s) out << "imu time offset [s]: " << *r.imu_time_offset_s << "\n";
+  if (r.imu_time_offset_s) {
+    out << "imu time offset [s]: " << *r.imu_time_offset_s;
+    if (r.imu_time_offset_sigma_s) out << " +- " << *r.imu_time_offset_sigma_s << " (1 sigma)";
+    if (r.final_cost_without_time_offset) out << "; final cost without it " << *r.final_cost_without_time_offset;
+    out << "\n";
+  }
   if (r.imu_to_body) {
     const Eigen::Vector4d q = r.imu_to_body->parameters();
     out << "imu to body [qx qy qz qw]: " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
   }
   out << "dropped: " << r.dropped_poses << " poses, " << r.dropped_imu << " imu outside the interval; "
-      << r.duplicate_poses << " poses, " << r.duplicate_imu << " imu duplicate time stamps; "
-      << r.imu_outside_time_offset_margin << " imu in the time-offset margin\n";
+      << r.duplicate_poses << " poses, " << r.duplicate_imu << " imu duplicate time stamps\n";
   return out.str();
 }
 
@@ -132,14 +150,27 @@ std::string report_to_json(const FitReport& r) {
   using json = nlohmann::ordered_json;
   const auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
   const auto optional_vec = [&](const std::optional<Eigen::Vector3d>& v) { return v ? vec(*v) : json(nullptr); };
-  json rms = json::array();
-  for (const SensorResidualRms& s : r.residual_rms) {
-    rms.push_back({{"sensor", s.sensor}, {"unit", s.unit}, {"count", s.count}, {"rms", vec(s.rms)},
-                   {"sigma", vec(s.sigma)}, {"normalised_rms", vec(s.normalised_rms)},
-                   {"lag1_correlation", vec(s.lag1_correlation)},
-                   {"normalised_robust_scale", vec(s.normalised_robust_scale)}, {"outlier_fraction", s.outlier_fraction},
-                   {"sigma_scale", s.sigma_scale}});
+  const auto residuals = [&](const std::vector<SensorResidualRms>& list) {
+    json out = json::array();
+    for (const SensorResidualRms& s : list) {
+      out.push_back({{"sensor", s.sensor}, {"unit", s.unit}, {"count", s.count}, {"rms", vec(s.rms)},
+                     {"sigma", vec(s.sigma)}, {"normalised_rms", vec(s.normalised_rms)},
+                     {"lag1_correlation", vec(s.lag1_correlation)},
+                     {"normalised_robust_scale", vec(s.normalised_robust_scale)},
+                     {"outlier_fraction", s.outlier_fraction}, {"sigma_scale", s.sigma_scale}});
+    }
+    return out;
+  };
+  json trials = json::array();
+  for (const KnotSpacingTrial& t : r.knot_spacing_trials) {
+    trials.push_back({{"dt_ns", t.dt_ns}, {"held_out", residuals(t.held_out)}, {"score", t.score}, {"chosen", t.chosen}});
   }
+  json bridging = nullptr;
+  if (r.bridging_prior) {
+    bridging = {{"derivative", r.bridging_prior->derivative}, {"rotation_density", r.bridging_prior->rotation_density},
+                {"position_density", r.bridging_prior->position_density}};
+  }
+  const auto optional_number = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
   json gaps = json::array();
   for (const MeasurementGap& g : r.gaps) gaps.push_back({{"list", g.list}, {"begin_ns", g.begin_ns}, {"end_ns", g.end_ns}});
   json warnings = json::array();
@@ -158,14 +189,16 @@ std::string report_to_json(const FitReport& r) {
         {"linear_solver_s", t.linear_solver_s}, {"other_s", t.other_s}}},
       {"initial_cost", r.initial_cost}, {"final_cost", r.final_cost},
       {"termination", r.termination}, {"converged", r.converged},
-      {"residual_rms", rms}, {"warnings", warnings}, {"gaps", gaps},
+      {"residual_rms", residuals(r.residual_rms)}, {"warnings", warnings}, {"gaps", gaps},
+      {"knot_spacing_trials", trials}, {"knot_spacing_choice", r.knot_spacing_choice}, {"bridging_prior", bridging},
       {"gyroscope_bias", optional_vec(r.gyroscope_bias)}, {"accelerometer_bias", optional_vec(r.accelerometer_bias)},
       {"gravity", optional_vec(r.gravity)},
-      {"imu_time_offset_s", r.imu_time_offset_s ? json(*r.imu_time_offset_s) : json(nullptr)},
+      {"imu_time_offset_s", optional_number(r.imu_time_offset_s)},
+      {"imu_time_offset_sigma_s", optional_number(r.imu_time_offset_sigma_s)},
+      {"final_cost_without_time_offset", optional_number(r.final_cost_without_time_offset)},
       {"imu_to_body", imu_to_body},
       {"dropped_poses", r.dropped_poses}, {"dropped_imu", r.dropped_imu},
       {"duplicate_poses", r.duplicate_poses}, {"duplicate_imu", r.duplicate_imu},
-      {"imu_outside_time_offset_margin", r.imu_outside_time_offset_margin},
       {"t_min_ns", r.t_min_ns}, {"t_max_ns", r.t_max_ns}, {"dt_ns", r.dt_ns}, {"order", r.order},
       {"num_control_points", r.num_control_points}, {"num_residual_blocks", r.num_residual_blocks},
       {"num_parameters", r.num_parameters}};

@@ -1,6 +1,6 @@
 // The solve loop of every fit (fit_problem.hpp): Ceres Levenberg–Marquardt with the options of
-// FitOptions, progress forwarded per iteration, re-solves while the IMU time offset moves samples
-// across knots, and the report's solver part.
+// FitOptions, progress forwarded per iteration; with the IMU time offset a first solve that holds
+// it, then re-solves while it moves samples across knots; and the report's solver part.
 
 #include <ceres/ceres.h>
 
@@ -55,12 +55,11 @@ void add_summary(const ceres::Solver::Summary& summary, bool first, FitReport& r
   report.iterations += static_cast<int>(summary.iterations.size()) - 1;  // iteration 0 is the start
   report.solves += 1;
   report.solve_time_s += summary.total_time_in_seconds;
-  SolveTimes& times = report.solve_times;
-  times.residual_evaluation_s += summary.residual_evaluation_time_in_seconds;
-  times.jacobian_evaluation_s += summary.jacobian_evaluation_time_in_seconds;
-  times.linear_solver_s += summary.linear_solver_time_in_seconds;
-  times.other_s += summary.total_time_in_seconds - summary.residual_evaluation_time_in_seconds -
-                   summary.jacobian_evaluation_time_in_seconds - summary.linear_solver_time_in_seconds;
+  report.solve_times += SolveTimes{summary.residual_evaluation_time_in_seconds,
+                                   summary.jacobian_evaluation_time_in_seconds, summary.linear_solver_time_in_seconds,
+                                   summary.total_time_in_seconds - summary.residual_evaluation_time_in_seconds -
+                                       summary.jacobian_evaluation_time_in_seconds -
+                                       summary.linear_solver_time_in_seconds};
   report.termination = summary.message;
   report.converged = summary.termination_type == ceres::CONVERGENCE;
   report.num_residual_blocks = static_cast<std::size_t>(summary.num_residual_blocks);
@@ -69,7 +68,7 @@ void add_summary(const ceres::Solver::Summary& summary, bool first, FitReport& r
 
 }  // namespace
 
-FitResult run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOptions& options) {
+FitOutcome run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOptions& options) {
   ceres::Solver::Options solver = solver_options(options);
   std::unique_ptr<ProgressCallback> callback;
   if (options.progress) {
@@ -77,16 +76,27 @@ FitResult run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOptions
     solver.callbacks.push_back(callback.get());
   }
 
-  FitResult result;
-  FitReport& report = result.report;
-  constexpr int kMaxSolves = 5;
+  FitOutcome outcome;
+  FitReport& report = outcome.result.report;
+  // The time offset: first its start value held (the fit without it), then free from there, so
+  // that Levenberg–Marquardt, which accepts only steps that lower the cost, cannot end above it.
+  bool holding_time_offset = options.imu && options.imu->estimate_time_offset;
+  fit.hold_time_offset(holding_time_offset);
+  constexpr int kMaxSolves = 6;
+  std::unique_ptr<ceres::Problem> problem;
   for (int round = 0; round < kMaxSolves; ++round) {
-    const std::unique_ptr<ceres::Problem> problem = fit.build();
+    problem = fit.build();
     ceres::Solver::Summary summary;
     ceres::Solve(solver, problem.get(), &summary);
     if (callback && callback->error) std::rethrow_exception(callback->error);
     add_summary(summary, round == 0, report);
     if (!summary.IsSolutionUsable()) throw InvalidArgument("the solver failed: " + summary.message);
+    if (holding_time_offset) {
+      report.final_cost_without_time_offset = summary.final_cost;
+      holding_time_offset = false;
+      fit.hold_time_offset(false);
+      continue;
+    }
     if (round + 1 == kMaxSolves || !fit.time_offset_moved_samples()) break;
     fit.absorb_time_offset();
   }
@@ -100,11 +110,10 @@ FitResult run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOptions
   report.dropped_imu = prepared.dropped_imu;
   report.duplicate_poses = prepared.duplicate_poses;
   report.duplicate_imu = prepared.duplicate_imu;
-  report.imu_outside_time_offset_margin = prepared.imu_outside_time_offset_margin;
   report.gaps = prepared.gaps;
-  fit.finish(result);
+  fit.finish(*problem, outcome);
   report.warnings = noise_model_warnings(report.residual_rms);
-  return result;
+  return outcome;
 }
 
 }  // namespace liespline::fitting

@@ -1,6 +1,9 @@
 #include "imu_blocks.hpp"
 
+#include <ceres/covariance.h>
+
 #include <cmath>
+#include <utility>
 
 #include "liespline/optimisation/residuals/random_walk_residual.hpp"
 #include "liespline/optimisation/sqrt_information.hpp"
@@ -87,7 +90,7 @@ void ImuBlocks::set_manifolds_and_constants(ceres::Problem& problem) {
   if (problem.HasParameterBlock(imu_rotation_.data())) problem.SetManifold(imu_rotation_.data(), &so3_manifold_);
   constant(imu_rotation_.data(), !imu_.estimate_imu_rotation);
   if (!problem.HasParameterBlock(&delta_tau_s_)) return;
-  if (imu_.estimate_time_offset) {
+  if (imu_.estimate_time_offset && !hold_time_offset_) {
     problem.SetParameterLowerBound(&delta_tau_s_, 0, -imu_.max_time_offset_s - tau0_s_);
     problem.SetParameterUpperBound(&delta_tau_s_, 0, imu_.max_time_offset_s - tau0_s_);
   } else {
@@ -124,8 +127,25 @@ Eigen::Vector3d ImuBlocks::bias_result(const std::vector<Eigen::Vector3d>& bias,
   return sum / static_cast<double>(samples);
 }
 
-void ImuBlocks::report(FitResult& result) const {
+/// σ of τ: the δτ entry of the covariance (JᵀJ)⁻¹ of the whitened residuals at the solution.
+/// Robust losses are applied (Ceres' default), so that rejected outliers do not shrink it.
+std::optional<double> ImuBlocks::time_offset_sigma(ceres::Problem& problem) const {
+  if (!imu_.estimate_time_offset || hold_time_offset_ || !problem.HasParameterBlock(&delta_tau_s_)) return std::nullopt;
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(options);
+  const std::vector<std::pair<const double*, const double*>> blocks{{&delta_tau_s_, &delta_tau_s_}};
+  double variance = 0.0;
+  if (!covariance.Compute(blocks, &problem) || !covariance.GetCovarianceBlock(&delta_tau_s_, &delta_tau_s_, &variance) ||
+      !std::isfinite(variance) || variance < 0.0) {
+    return std::nullopt;  // rank-deficient: τ is not observable from these data
+  }
+  return std::sqrt(variance);
+}
+
+void ImuBlocks::report(ceres::Problem& problem, FitResult& result) const {
   FitReport& report = result.report;
+  report.imu_time_offset_sigma_s = time_offset_sigma(problem);
   if (imu_.use_gyroscope) report.gyroscope_bias = bias_result(gyroscope_bias_, result.gyroscope_bias_spline);
   if (imu_.use_accelerometer) {
     report.accelerometer_bias = bias_result(accelerometer_bias_, result.accelerometer_bias_spline);

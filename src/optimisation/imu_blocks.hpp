@@ -45,6 +45,8 @@ class ImuBlocks {
   double time_offset_s() const { return tau0_s_ + delta_tau_s_; }
   double delta_time_offset_s() const { return delta_tau_s_; }
   void absorb_time_offset();
+  /// Whether set_manifolds_and_constants holds δτ constant although it is estimated.
+  void hold_time_offset(bool hold) { hold_time_offset_ = hold; }
 
   /// Where an IMU stamp falls on the bias spline (a constant bias: u = 0 of segment 0).
   SegmentLocation bias_location(TimeNs t) const;
@@ -55,10 +57,12 @@ class ImuBlocks {
   void add_random_walk_priors(ceres::Problem& problem);
   void set_manifolds_and_constants(ceres::Problem& problem);
 
-  /// Biases (and bias splines), gravity, τ and R_BI into the result.
-  void report(FitResult& result) const;
+  /// Biases (and bias splines), gravity, τ with its σ (from `problem`, the last solve's) and R_BI into the result.
+  void report(ceres::Problem& problem, FitResult& result) const;
 
  private:
+  std::optional<double> time_offset_sigma(ceres::Problem& problem) const;
+
   Eigen::Vector3d bias_result(const std::vector<Eigen::Vector3d>& bias,
                               std::optional<io::SplineDescription>& spline) const;
 
@@ -69,6 +73,7 @@ class ImuBlocks {
   Eigen::Vector3d gravity_;
   Eigen::Vector4d imu_rotation_;
   double tau0_s_ = 0.0, delta_tau_s_ = 0.0;
+  bool hold_time_offset_ = false;
   ceres::SphereManifold<3> sphere_manifold_;
   LieGroupManifold<SO3d> so3_manifold_;
 };

@@ -21,8 +21,17 @@ struct PreparedFit {
   bool imu_only = false;                   ///< no poses: the orientation gauge is held at control point 0
   std::size_t dropped_poses = 0, dropped_imu = 0;
   std::size_t duplicate_poses = 0, duplicate_imu = 0;
-  std::size_t imu_outside_time_offset_margin = 0;
   std::vector<MeasurementGap> gaps;        ///< of the poses, then of the IMU
+  /// The automatic knot spacing's trials: measurements left out of the fit, whose residuals the
+  /// fit reports (FitOutcome::held_out) without adding them to the problem.
+  std::vector<PoseSample> held_out_poses;
+  std::vector<ImuSample> held_out_imu;
+};
+
+/// A fit and, when PreparedFit has held-out measurements, their residuals against the noise model.
+struct FitOutcome {
+  FitResult result;
+  std::vector<SensorResidualRms> held_out;
 };
 
 }  // namespace liespline::fitting

@@ -124,32 +124,44 @@ class ProblemBuilder final : public FitProblem {
     return problem;
   }
 
-  /// Whether δτ moved an IMU sample out of its segment by more than 1 % of a knot interval. Up to
-  /// there the segment's polynomial, continued past its knot, differs from the neighbouring
-  /// segment by O(|Δu|^(K−1)) ≤ 1e-4 relative (segment_location.hpp), far below any noise, and the
-  /// slack stops samples that sit on a knot from forcing a re-solve each time.
+  /// Whether δτ moved an IMU sample out of its segment by more than 1 % of a knot interval (past
+  /// the interval's ends the end segment's continuation is the model). Up to there the segment's
+  /// polynomial, continued past its knot, differs from the neighbouring segment by
+  /// O(|Δu|^(K−1)) ≤ 1e-4 relative (segment_location.hpp), far below any noise, and the slack
+  /// stops samples that sit on a knot from forcing a re-solve each time.
   bool time_offset_moved_samples() const override {
     if (!imu_ || !imu_->options().estimate_time_offset) return false;
     constexpr double kSlack = 0.01;
     const double delta_tau = imu_->delta_time_offset_s();
+    const std::size_t last = in_.grid.num_segments() - 1;
     return std::any_of(imu_locations_.begin(), imu_locations_.end(), [&](const SegmentLocation& at) {
       const double u = at.u_at(delta_tau);
-      return u < -kSlack || u > 1.0 + kSlack;
+      return (u < -kSlack && at.index != 0) || (u > 1.0 + kSlack && at.index != last);
     });
   }
 
   void absorb_time_offset() override { imu_->absorb_time_offset(); }
+  void hold_time_offset(bool hold) override {
+    if (imu_) imu_->hold_time_offset(hold);
+  }
 
-  void finish(FitResult& result) const override {
+  void finish(ceres::Problem& problem, FitOutcome& outcome) const override {
+    FitResult& result = outcome.result;
     result.spline = spline_description(Trajectory<K>::kGroup, in_.grid, trajectory_.control_points());
-    report_pose_rms(result.report);
+    report_pose_rms(in_.poses, result.report.residual_rms);
+    report_pose_rms(in_.held_out_poses, outcome.held_out);
     if (!imu_) return;
-    report_imu_rms(gyroscope_, "gyroscope", "rad/s", options_.imu->noise.gyroscope_noise_density, result.report);
+    report_imu_rms(gyroscope_, "gyroscope", "rad/s", options_.imu->noise.gyroscope_noise_density,
+                   result.report.residual_rms);
+    report_imu_rms(held_out_gyroscope_, "gyroscope", "rad/s", options_.imu->noise.gyroscope_noise_density,
+                   outcome.held_out);
     if constexpr (kHasAccelerometer) {
       report_imu_rms(accelerometer_, "accelerometer", "m/s^2", options_.imu->noise.accelerometer_noise_density,
-                     result.report);
+                     result.report.residual_rms);
+      report_imu_rms(held_out_accelerometer_, "accelerometer", "m/s^2",
+                     options_.imu->noise.accelerometer_noise_density, outcome.held_out);
     }
-    imu_->report(result);
+    imu_->report(problem, result);
   }
 
  private:
@@ -173,71 +185,82 @@ class ProblemBuilder final : public FitProblem {
     }
   }
 
+  /// The IMU residuals at t + τ₀ (the held-out ones too: the report evaluates them, the problem
+  /// does not see them).
   void add_imu_residuals() {
-    const ImuFitOptions& imu = options_.imu.value();
-    const ImuWeights W = imu_weights(imu.noise);
-    const TimeNs tau0_ns = imu_->time_offset_ns();
     gyroscope_ = {};
     accelerometer_ = {};
     imu_locations_.clear();
-    for (const ImuSample& s : in_.imu) {
-      const SegmentLocation at = locate(in_.grid, s.t_ns + tau0_ns);
-      imu_locations_.push_back(at);
+    add_imu_samples(in_.imu, gyroscope_, accelerometer_, &imu_locations_);
+    held_out_gyroscope_ = {};
+    held_out_accelerometer_ = {};
+    add_imu_samples(in_.held_out_imu, held_out_gyroscope_, held_out_accelerometer_, nullptr);
+  }
+
+  template <class AccelerometerStream>
+  void add_imu_samples(const std::vector<ImuSample>& samples, ResidualStream<Gyroscope>& gyroscope,
+                       AccelerometerStream& accelerometer, std::vector<SegmentLocation>* locations) {
+    const ImuFitOptions& imu = options_.imu.value();
+    const ImuWeights W = imu_weights(imu.noise);
+    const TimeNs tau0_ns = imu_->time_offset_ns();
+    for (const ImuSample& s : samples) {
+      const SegmentLocation at = locate_continued(in_.grid, s.t_ns + tau0_ns);
+      if (locations) locations->push_back(at);
       ImuCalibration calibration;
       calibration.bias_location = imu_->bias_location(s.t_ns);
       const std::size_t bias_first = calibration.bias_location.index;
       if (imu.use_gyroscope) {
         std::vector<double*> blocks = trajectory_.blocks(at.index, GyroscopeSensor::needs);
         imu_->append_gyroscope_blocks(bias_first, blocks);
-        gyroscope_.add(Gyroscope(at, s.gyro, W.gyroscope, calibration), std::move(blocks));
+        gyroscope.add(Gyroscope(at, s.gyro, W.gyroscope, calibration), std::move(blocks));
       }
       if constexpr (kHasAccelerometer) {
         if (imu.use_accelerometer) {
           std::vector<double*> blocks = trajectory_.blocks(at.index, AccelerometerSensor::needs);
           imu_->append_accelerometer_blocks(bias_first, blocks);
-          accelerometer_.add(Accelerometer(at, s.accel, W.accelerometer, calibration), std::move(blocks));
+          accelerometer.add(Accelerometer(at, s.accel, W.accelerometer, calibration), std::move(blocks));
         }
       }
     }
   }
 
-  void report_pose_rms(FitReport& report) const {
-    if (in_.poses.empty()) return;
+  void report_pose_rms(const std::vector<PoseSample>& poses, std::vector<SensorResidualRms>& out) const {
+    if (poses.empty()) return;
     const double sigma_p = options_.pose_noise.position_sigma_m, sigma_r = options_.pose_noise.rotation_sigma_rad;
     ResidualStatistics position, rotation;
     const auto spline = trajectory_.spline(in_.grid);
-    for (const PoseSample& pose : in_.poses) {
+    for (const PoseSample& pose : poses) {
       const auto k = pose_kinematics<kValue>(spline, pose.t_ns);
       rotation.add((pose.rotation.inverse() * k.rotation).log() / sigma_r);
       position.add((k.position - pose.position) / sigma_p);
     }
-    if (options_.use_pose_position && Trajectory<K>::kHasPosition)
-      report.residual_rms.push_back(position.result("position", "m", sigma_p));
-    if (options_.use_pose_rotation) report.residual_rms.push_back(rotation.result("rotation", "rad", sigma_r));
+    if (options_.use_pose_position && Trajectory<K>::kHasPosition) out.push_back(position.result("position", "m", sigma_p));
+    if (options_.use_pose_rotation) out.push_back(rotation.result("rotation", "rad", sigma_r));
   }
 
   template <class Stream>
   void report_imu_rms(const Stream& stream, const char* sensor, const char* unit, double density,
-                      FitReport& report) const {
+                      std::vector<SensorResidualRms>& out) const {
     if (stream.empty()) return;
     ResidualStatistics statistics;
     stream.for_each_residual([&](const Eigen::Vector3d& r) { statistics.add(r); });  // r = e/σ (isotropic W)
-    report.residual_rms.push_back(statistics.result(sensor, unit, discrete_sigma(density, options_.imu->noise.rate_hz)));
+    out.push_back(statistics.result(sensor, unit, discrete_sigma(density, options_.imu->noise.rate_hz)));
   }
 
   const PreparedFit& in_;
   const FitOptions& options_;
   Trajectory<K> trajectory_;
   std::optional<ImuBlocks> imu_;
-  ResidualStream<Gyroscope> gyroscope_;
-  [[no_unique_address]] std::conditional_t<kHasAccelerometer, ResidualStream<Accelerometer>, NoStream> accelerometer_;
+  using AccelerometerStream = std::conditional_t<kHasAccelerometer, ResidualStream<Accelerometer>, NoStream>;
+  ResidualStream<Gyroscope> gyroscope_, held_out_gyroscope_;
+  [[no_unique_address]] AccelerometerStream accelerometer_, held_out_accelerometer_;
   std::vector<SegmentLocation> imu_locations_;
   std::unique_ptr<ceres::LossFunction> loss_;
   TrajectoryManifolds manifolds_;
 };
 
 template <template <int> class Trajectory, int K>
-FitResult fit_model(const PreparedFit& prepared, const FitOptions& options) {
+FitOutcome fit_model(const PreparedFit& prepared, const FitOptions& options) {
   ProblemBuilder<Trajectory, K> builder(prepared, options);
   return run_fit(builder, prepared, options);
 }

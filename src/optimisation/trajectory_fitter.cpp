@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -52,8 +53,8 @@ void check_options(const FitOptions& o, bool has_poses) {
     throw InvalidArgument("spline order " + std::to_string(o.order) + " is not supported with " + mode +
                           " Jacobians; supported orders are " + range_text(lo, hi));
   }
-  if (o.knot_spacing_ns <= 0) {
-    throw InvalidArgument("knot spacing " + std::to_string(o.knot_spacing_ns) + " ns is invalid; it must be > 0");
+  if (o.knot_spacing_ns && *o.knot_spacing_ns <= 0) {
+    throw InvalidArgument("knot spacing " + std::to_string(*o.knot_spacing_ns) + " ns is invalid; it must be > 0");
   }
   if (o.interval_begin_ns && o.interval_end_ns && *o.interval_end_ns < *o.interval_begin_ns) {
     throw InvalidArgument("interval end " + std::to_string(*o.interval_end_ns) + " ns is before its begin " +
@@ -250,45 +251,177 @@ std::string gap_text(const std::vector<MeasurementGap>& gaps) {
          number(ns_to_seconds(longest->end_ns - longest->begin_ns)) + " s).";
 }
 
-/// Every control point must be touched by some measurement (or prior): control point m enters
-/// segments m−K+1 … m.
-void check_coverage(const fitting::PreparedFit& p, int order, bool rotation_measured, bool position_measured,
-                    bool position_part) {
-  const std::size_t N = p.grid.num_control_points;
-  const TimeNs dt = p.grid.dt_ns;
-  const auto check = [&](const std::vector<TimeNs>& times, const char* part) {
-    std::vector<bool> touched(N, false);
-    for (TimeNs t : times) {
-      std::size_t i = static_cast<std::size_t>((t - p.grid.t0_ns) / dt);
-      i = std::min(i, N - static_cast<std::size_t>(order));
-      for (int j = 0; j < order; ++j) touched[i + j] = true;
-    }
-    for (std::size_t m = 0; m < N; ++m) {
-      if (touched[m]) continue;
-      const auto lo = static_cast<TimeNs>(std::max<long long>(0, static_cast<long long>(m) - order + 1));
-      const TimeNs hi = std::min<TimeNs>(static_cast<TimeNs>(m) + 1, static_cast<TimeNs>(N - order + 1));
-      throw InvalidArgument("too few measurements for the knots: " + std::string(part) + " control point " +
-                            std::to_string(m) + " of " + std::to_string(N) + " (its support [" +
-                            std::to_string(p.grid.t0_ns + lo * dt) + ", " + std::to_string(p.grid.t0_ns + hi * dt) +
-                            "] ns) has no measurement." + gap_text(p.gaps) +
-                            " A smoothness prior (acceleration) bridges gaps; a knot spacing larger than " +
-                            std::to_string(dt) + " ns avoids them only if the motion is slow enough for it");
-    }
-  };
-  std::vector<TimeNs> rotation_times, position_times;
-  for (const PoseSample& s : p.poses) {
-    if (rotation_measured) rotation_times.push_back(s.t_ns);
-    if (position_measured) position_times.push_back(s.t_ns);
+// ---------------------------------------------------------------- knots
+/// Knots from `first` on, at most max_dt apart, whose last knot is `last` (to within 1 ns per
+/// segment): the fewest segments of at most max_dt, each ⌈span/segments⌉ long.
+KnotGrid honest_knots(TimeNs first, TimeNs last, TimeNs max_dt, int order, const std::vector<MeasurementGap>& gaps) {
+  const auto span = static_cast<unsigned long long>(last) - static_cast<unsigned long long>(first);
+  const auto dt = static_cast<unsigned long long>(max_dt);
+  const unsigned long long segments = span == 0 ? 1 : (span - 1) / dt + 1;
+  if (segments > kMaxControlPoints - static_cast<std::size_t>(order) + 1) {
+    throw InvalidArgument("the measurements span " + number(ns_to_seconds(last) - ns_to_seconds(first)) + " s (" +
+                          std::to_string(first) + " to " + std::to_string(last) + " ns): knots at most " +
+                          number(ns_to_seconds(max_dt)) + " s apart would need " + std::to_string(segments + order - 1) +
+                          " control points, more than the limit of " + std::to_string(kMaxControlPoints) + "." +
+                          gap_text(gaps) + " Fit a shorter time window (--from, --duration) or give a larger knot spacing");
   }
-  for (const ImuSample& s : p.imu) {
-    rotation_times.push_back(s.t_ns);
-    if (position_part) position_times.push_back(s.t_ns);  // accelerometer
-  }
-  check(rotation_times, "rotation");
-  if (position_part || position_measured) check(position_times, "position");
+  const TimeNs spacing = span == 0 ? max_dt : static_cast<TimeNs>((span - 1) / segments + 1);
+  return KnotGrid::covering(first, last, spacing, order);
 }
 
-using FitFunction = FitResult (*)(const fitting::PreparedFit&, const FitOptions&);
+/// Control point m of a uniform order-K spline has B_m(t) > 0 on the open support
+/// (t_{m−K+1}, t_{m+1}). The fit is well posed (Schoenberg–Whitney) when each control point can be
+/// given a measurement time of its own inside its support; supports are ordered, so a greedy
+/// assignment finds one if any exists. Returns the first control point without one.
+std::optional<std::size_t> control_point_without_measurement(const KnotGrid& grid, std::vector<TimeNs> times) {
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  const auto K = static_cast<std::size_t>(grid.order);
+  std::size_t next = 0;
+  for (std::size_t m = 0; m < grid.num_control_points; ++m) {
+    if (m + 1 >= K) {  // the support starts at knot m − K + 1 ≥ 0 (before t0 every time qualifies)
+      const TimeNs lo = grid.knot_ns(m + 1 - K);
+      while (next < times.size() && times[next] <= lo) ++next;
+    }
+    const bool ends_inside = m + 1 <= grid.num_segments();  // else it ends after t_max
+    if (next < times.size() && (!ends_inside || times[next] < grid.knot_ns(m + 1))) {
+      ++next;
+      continue;
+    }
+    return m;
+  }
+  return std::nullopt;
+}
+
+/// The measurement times that constrain the rotation and the position parts of the spline.
+struct ConstrainedTimes {
+  std::vector<TimeNs> rotation, position;
+  bool has_position_part = false;
+};
+
+ConstrainedTimes constrained_times(const fitting::PreparedFit& p, const FitOptions& o) {
+  ConstrainedTimes c;
+  c.has_position_part = o.model != TrajectoryModel::kSO3;
+  const bool accelerometer = c.has_position_part && o.imu && o.imu->use_accelerometer;
+  for (const PoseSample& s : p.poses) {
+    if (o.use_pose_rotation) c.rotation.push_back(s.t_ns);
+    if (o.use_pose_position && c.has_position_part) c.position.push_back(s.t_ns);
+  }
+  for (const ImuSample& s : p.imu) {
+    c.rotation.push_back(s.t_ns);
+    if (accelerometer) c.position.push_back(s.t_ns);
+  }
+  return c;
+}
+
+std::size_t distinct_count(std::vector<TimeNs> times) {
+  std::sort(times.begin(), times.end());
+  return static_cast<std::size_t>(std::unique(times.begin(), times.end()) - times.begin());
+}
+
+/// FitOptions::bridge_gaps' prior: white-noise acceleration whose density is the RMS of the initial
+/// control polygon's second differences (the spline's acceleration, per axis) times √1 s.
+SmoothnessPrior bridging_prior(const fitting::PreparedFit& p) {
+  const std::vector<PoseSample>& c = p.initial_points;
+  const double dt = ns_to_seconds(p.grid.dt_ns);
+  double position = 0.0, rotation = 0.0;
+  std::size_t n = 0;
+  for (std::size_t m = 1; m + 1 < c.size(); ++m, ++n) {
+    position += ((c[m + 1].position - 2.0 * c[m].position + c[m - 1].position) / (dt * dt)).squaredNorm() / 3.0;
+    const Eigen::Vector3d after = (c[m].rotation.inverse() * c[m + 1].rotation).log();
+    const Eigen::Vector3d before = (c[m - 1].rotation.inverse() * c[m].rotation).log();
+    rotation += ((after - before) / (dt * dt)).squaredNorm() / 3.0;
+  }
+  constexpr double kFloor = 1e-3;  // static data: a firm prior, but a positive density
+  SmoothnessPrior prior;
+  prior.derivative = 2;
+  prior.position_density = std::max(kFloor, n > 0 ? std::sqrt(position / static_cast<double>(n)) : 0.0);
+  prior.rotation_density = std::max(kFloor, n > 0 ? std::sqrt(rotation / static_cast<double>(n)) : 0.0);
+  return prior;
+}
+
+std::string control_point_text(const KnotGrid& grid, std::size_t m, const char* part) {
+  const auto K = static_cast<std::size_t>(grid.order);
+  const std::size_t lo = m + 1 >= K ? m + 1 - K : 0;
+  const std::size_t hi = std::min(m + 1, grid.num_segments());
+  return std::string(part) + " control point " + std::to_string(m) + " of " + std::to_string(grid.num_control_points) +
+         " (its support within the interval: [" + std::to_string(grid.knot_ns(lo)) + ", " +
+         std::to_string(grid.knot_ns(hi)) + "] ns)";
+}
+
+/// Checks that the measurements determine every control point; where a gap leaves one without a
+/// measurement of its own, adds the bridging prior to `options` (FitOptions::bridge_gaps) or throws.
+void check_coverage(const fitting::PreparedFit& p, FitOptions& options, std::optional<SmoothnessPrior>& bridging) {
+  if (options.smoothness) return;  // the prior determines what the measurements leave open
+  const ConstrainedTimes c = constrained_times(p, options);
+  const auto check = [&](const std::vector<TimeNs>& times, const char* part) {
+    const std::size_t distinct = distinct_count(times);
+    if (distinct < static_cast<std::size_t>(options.order)) {
+      throw InvalidArgument("too few measurements: the " + std::string(part) + " of an order-" +
+                            std::to_string(options.order) + " spline needs measurements at " +
+                            std::to_string(options.order) + " distinct times or more, even for one segment; there " +
+                            (distinct == 1 ? "is 1" : "are " + std::to_string(distinct)) + ". Give more measurements, " +
+                            "a lower order (--order " + std::to_string(std::max(kMinFitOrder, 3)) + " needs 3), " +
+                            "or a smoothness prior (--smoothness acceleration), which then determines the rest");
+    }
+    const std::optional<std::size_t> m = control_point_without_measurement(p.grid, times);
+    if (!m || bridging) return;
+    if (options.bridge_gaps) {
+      bridging = bridging_prior(p);
+      return;
+    }
+    throw InvalidArgument("too few measurements for the knots: " + control_point_text(p.grid, *m, part) +
+                          " has no measurement of its own (every control point needs one inside its support)." +
+                          gap_text(p.gaps) + " A smoothness prior (--smoothness acceleration) bridges gaps, as does "
+                          "the default gap bridging (without --no-bridge-gaps)");
+  };
+  check(c.rotation, "rotation");
+  if (c.has_position_part && !c.position.empty()) check(c.position, "position");
+  if (c.has_position_part && c.position.empty()) {
+    throw InvalidArgument("no measurement constrains the position: use the pose positions or the accelerometer, "
+                          "or the so3 model");
+  }
+  if (bridging) options.smoothness = bridging;
+}
+
+/// The measurements and knots of one fit: all measurements, or (hold_out) every other one in
+/// each list with the rest held out, on knots at most max_dt apart.
+struct FitPlan {
+  fitting::PreparedFit prepared;
+  FitOptions options;  ///< with the bridging prior, if one was needed
+  std::optional<SmoothnessPrior> bridging;
+};
+
+template <class Sample>
+void split_alternate(std::vector<Sample>& kept, std::vector<Sample>& held_out) {
+  std::vector<Sample> all = std::move(kept);
+  kept.clear();
+  for (std::size_t n = 0; n < all.size(); ++n) (n % 2 == 0 ? kept : held_out).push_back(all[n]);
+}
+
+FitPlan plan_fit(const fitting::PreparedFit& measurements, const FitOptions& options, TimeNs max_dt, bool hold_out) {
+  FitPlan plan{measurements, options, std::nullopt};
+  fitting::PreparedFit& p = plan.prepared;
+  if (hold_out) {
+    split_alternate(p.poses, p.held_out_poses);
+    split_alternate(p.imu, p.held_out_imu);
+  }
+  p.grid = honest_knots(p.t_min_ns, p.t_max_ns, max_dt, options.order, p.gaps);
+  p.t_max_ns = p.grid.t_max_ns();
+  // Initial control points: interpolated poses, or the integrated gyroscope (minus its bias).
+  if (!p.imu_only) {
+    p.initial_points = initial_control_points(p.grid, p.poses);
+  } else {
+    std::vector<ImuSample> corrected = p.imu;
+    const Eigen::Vector3d b = options.imu->initial_gyroscope_bias.value_or(Eigen::Vector3d::Zero());
+    for (ImuSample& s : corrected) s.gyro = options.imu->imu_to_body.act(s.gyro - b);
+    p.initial_points = initial_control_points(p.grid, integrate_gyro(corrected, SO3d()));
+  }
+  check_coverage(p, plan.options, plan.bridging);
+  return plan;
+}
+
+using FitFunction = fitting::FitOutcome (*)(const fitting::PreparedFit&, const FitOptions&);
 
 /// fit_model<Trajectory, K> for every K of kFitOrders (the generated instantiations).
 template <template <int> class Trajectory, std::size_t... I>
@@ -326,13 +459,21 @@ struct SensorSigmas {
   }
 };
 
+/// Adds the solver's work of `from` (iterations, solves, times) to `into`.
+void add_solver_work(const FitReport& from, FitReport& into) {
+  into.iterations += from.iterations;
+  into.solves += from.solves;
+  into.solve_time_s += from.solve_time_s;
+  into.solve_times += from.solve_times;
+}
+
 /// FitOptions::estimate_noise, iterative reweighting: each round multiplies every sensor's σ by
 /// the RMS of its normalised residuals over the axes (the variance-component estimate Σz²/3N of
 /// the last fit) and fits again, until no sensor's factor differs from 1 by more than 2 %. The
 /// report is the last fit's, with the solver counts and times of all rounds.
 FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& p, const FitOptions& given) {
   SensorSigmas sigmas;
-  FitResult result = fit(p, given);
+  FitResult result = fit(p, given).result;
   FitReport totals = result.report;
   int rounds = 1;
   for (; rounds < kMaxNoiseRounds; ++rounds) {
@@ -348,14 +489,8 @@ FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& 
     }
     if (!changed) break;
     sigmas = next;
-    result = fit(p, sigmas.applied_to(given));
-    totals.iterations += result.report.iterations;
-    totals.solves += result.report.solves;
-    totals.solve_time_s += result.report.solve_time_s;
-    totals.solve_times.residual_evaluation_s += result.report.solve_times.residual_evaluation_s;
-    totals.solve_times.jacobian_evaluation_s += result.report.solve_times.jacobian_evaluation_s;
-    totals.solve_times.linear_solver_s += result.report.solve_times.linear_solver_s;
-    totals.solve_times.other_s += result.report.solve_times.other_s;
+    result = fit(p, sigmas.applied_to(given)).result;
+    add_solver_work(result.report, totals);
   }
   FitReport& report = result.report;
   report.noise_rounds = rounds;
@@ -366,6 +501,124 @@ FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& 
   report.initial_cost = totals.initial_cost;  // of the first fit, with the given σ
   for (SensorResidualRms& s : report.residual_rms) s.sigma_scale = sigmas.scale.at(s.sensor);
   report.warnings = noise_model_warnings(report.residual_rms);
+  return result;
+}
+
+/// The fit of a plan, with FitOptions::estimate_noise if set.
+FitResult fit_plan(FitFunction fit, const FitPlan& plan) {
+  FitResult result = plan.options.estimate_noise ? fit_with_estimated_noise(fit, plan.prepared, plan.options)
+                                                 : fit(plan.prepared, plan.options).result;
+  result.report.bridging_prior = plan.bridging;
+  return result;
+}
+
+/// Median spacing of consecutive time stamps [ns] (0 for fewer than two samples).
+template <class Sample>
+double median_step_ns(const std::vector<Sample>& list) {
+  if (list.size() < 2) return 0.0;
+  std::vector<TimeNs> steps;
+  for (std::size_t n = 1; n < list.size(); ++n) steps.push_back(list[n].t_ns - list[n - 1].t_ns);
+  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), middle, steps.end());
+  return static_cast<double>(*middle);
+}
+
+double held_out_score(const std::vector<SensorResidualRms>& held_out) {
+  double sum = 0.0;
+  for (const SensorResidualRms& s : held_out) sum += std::log(std::max(s.normalised_rms.norm(), 1e-300));
+  return held_out.empty() ? 0.0 : sum / static_cast<double>(held_out.size());
+}
+
+/// The largest relative improvement of a sensor's held-out RMS from `coarse` to `fine`, and its name.
+std::pair<double, std::string> best_improvement(const KnotSpacingTrial& coarse, const KnotSpacingTrial& fine) {
+  std::pair<double, std::string> best{-std::numeric_limits<double>::infinity(), ""};
+  for (const SensorResidualRms& f : fine.held_out) {
+    for (const SensorResidualRms& c : coarse.held_out) {
+      if (c.sensor != f.sensor || !(c.normalised_rms.norm() > 0.0)) continue;
+      const double improvement = 1.0 - f.normalised_rms.norm() / c.normalised_rms.norm();
+      if (improvement > best.first) best = {improvement, f.sensor};
+    }
+  }
+  return best;
+}
+
+std::string seconds_text(TimeNs t) {
+  std::ostringstream out;
+  out << std::setprecision(4) << ns_to_seconds(t) << " s";
+  return out.str();
+}
+
+std::string percent_text(double fraction) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100.0 * fraction << " %";
+  return out.str();
+}
+
+/// FitOptions::knot_spacing_ns unset: fits on every other measurement at Δt = kAutoKnotSpacingStartNs,
+/// Δt/2, …, scored by the residuals at the measurements left out (docs/fitting.md, "Knot
+/// spacing"); then the fit of all measurements at the best trial's spacing.
+FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& measurements, const FitOptions& options) {
+  // The densest list sets the finest spacing worth trying: kMinSamplesPerKnot of its held-in samples.
+  double densest_step = std::numeric_limits<double>::infinity();
+  for (const double step : {median_step_ns(measurements.poses), median_step_ns(measurements.imu)}) {
+    if (step > 0.0) densest_step = std::min(densest_step, step);
+  }
+  const double finest = std::isfinite(densest_step) ? 2.0 * kMinSamplesPerKnot * densest_step : 1.0;
+  TimeNs dt = std::max<TimeNs>(kAutoKnotSpacingStartNs, static_cast<TimeNs>(std::ceil(finest)));
+
+  FitOptions trial_options = options;
+  trial_options.estimate_noise = false;  // the search compares spacings under the given noise
+  std::vector<KnotSpacingTrial> trials;
+  FitReport work;
+  std::string reason;
+  for (;; dt /= 2) {
+    if (!trials.empty() && static_cast<double>(dt) < finest) {
+      reason = "the next spacing, " + seconds_text(dt) + ", would leave fewer than " + number(kMinSamplesPerKnot) +
+               " samples of the densest list per knot";
+      break;
+    }
+    std::optional<FitPlan> plan;
+    try {
+      plan = plan_fit(measurements, trial_options, dt, true);
+    } catch (const InvalidArgument& e) {
+      if (trials.empty()) {  // too few measurements to hold half out: one fit at the start spacing
+        reason = "too few measurements for held-out trials (" + std::string(e.what()) + ")";
+        break;
+      }
+      reason = "at " + seconds_text(dt) + " every other measurement no longer determines the knots";
+      break;
+    }
+    const fitting::FitOutcome outcome = fit(plan->prepared, plan->options);
+    add_solver_work(outcome.result.report, work);
+    KnotSpacingTrial trial{plan->prepared.grid.dt_ns, outcome.held_out, held_out_score(outcome.held_out), false};
+    trials.push_back(trial);
+    if (trials.size() < 2) continue;
+    const KnotSpacingTrial& coarse = trials[trials.size() - 2];
+    const auto [improvement, sensor] = best_improvement(coarse, trial);
+    if (improvement > kKnotSearchImprovement && trial.score < coarse.score) continue;
+    reason = "halving the spacing to " + seconds_text(trial.dt_ns) + " improved no sensor's held-out RMS by more than " +
+             percent_text(kKnotSearchImprovement) + " (the most: " + sensor + ", " + percent_text(improvement) + ")" +
+             (trial.score >= coarse.score ? " and made their geometric mean worse" : "");
+    break;
+  }
+  TimeNs chosen = trials.empty() ? dt : trials.front().dt_ns;
+  if (!trials.empty()) {
+    auto best = std::min_element(trials.begin(), trials.end(),
+                                 [](const KnotSpacingTrial& a, const KnotSpacingTrial& b) { return a.score < b.score; });
+    best->chosen = true;
+    chosen = best->dt_ns;
+  }
+  FitResult result = fit_plan(fit, plan_fit(measurements, options, chosen, false));
+  FitReport& report = result.report;
+  add_solver_work(work, report);
+  report.knot_spacing_trials = std::move(trials);
+  report.knot_spacing_choice =
+      (report.knot_spacing_trials.empty()
+           ? "the start spacing " + seconds_text(chosen)
+           : "the lowest held-out residuals of " + std::to_string(report.knot_spacing_trials.size()) +
+                 " trial spacing(s) from " + seconds_text(report.knot_spacing_trials.front().dt_ns) + " down: " +
+                 seconds_text(chosen)) +
+      "; the search stopped because " + reason;
   return result;
 }
 
@@ -401,18 +654,9 @@ FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
     throw InvalidArgument("interval end " + std::to_string(requested_end) + " ns is before its begin " +
                           std::to_string(p.t_min_ns) + " ns");
   }
-  p.grid = KnotGrid::covering(p.t_min_ns, requested_end, options.knot_spacing_ns, options.order);
-  // The grid's end is rounded up to a knot; measurements are checked against the requested end.
-  p.t_max_ns = p.grid.t_max_ns();
+  p.t_max_ns = requested_end;  // the knots end there (plan_fit)
   p.poses = inside(poses, "poses", p.t_min_ns, requested_end, options.out_of_range, p.dropped_poses, input.poses);
   p.imu = inside(imu, "imu", p.t_min_ns, requested_end, options.out_of_range, p.dropped_imu, input.imu);
-  if (options.imu && options.imu->estimate_time_offset) {
-    // t + τ must stay inside the spline for every |τ| ≤ max_time_offset_s.
-    const TimeNs margin = seconds_to_ns(options.imu->max_time_offset_s);
-    const auto before = p.imu.size();
-    std::erase_if(p.imu, [&](const ImuSample& s) { return s.t_ns - margin < p.t_min_ns || s.t_ns + margin > p.t_max_ns; });
-    p.imu_outside_time_offset_margin = before - p.imu.size();
-  }
   if (p.poses.empty() && p.imu.empty()) {
     throw InvalidArgument("no measurements inside the interval [" + std::to_string(p.t_min_ns) + ", " +
                           std::to_string(requested_end) + "] ns");
@@ -425,24 +669,9 @@ FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
   find_gaps(p.poses, "poses", p.gaps);
   find_gaps(p.imu, "imu", p.gaps);
 
-  // Initial control points: interpolated poses, or the integrated gyroscope (minus its bias).
-  if (!p.imu_only) {
-    p.initial_points = initial_control_points(p.grid, p.poses);
-  } else {
-    std::vector<ImuSample> corrected = p.imu;
-    const Eigen::Vector3d b = options.imu->initial_gyroscope_bias.value_or(Eigen::Vector3d::Zero());
-    for (ImuSample& s : corrected) s.gyro = options.imu->imu_to_body.act(s.gyro - b);
-    p.initial_points = initial_control_points(p.grid, integrate_gyro(corrected, SO3d()));
-  }
-
-  const bool has_position = options.model != TrajectoryModel::kSO3;
-  if (!options.smoothness) {
-    check_coverage(p, options.order, options.use_pose_rotation, options.use_pose_position && has_position,
-                   has_position && options.imu && options.imu->use_accelerometer);
-  }
-
   const FitFunction fit = fit_function(options.model, options.order);
-  return options.estimate_noise ? fit_with_estimated_noise(fit, p, options) : fit(p, options);
+  if (!options.knot_spacing_ns) return fit_with_chosen_knots(fit, p, options);
+  return fit_plan(fit, plan_fit(p, options, *options.knot_spacing_ns, false));
 }
 
 }  // namespace liespline

@@ -206,6 +206,7 @@ void run_demo(const DemoOptions& o) {
   options.order = kDemoOrder;
   options.knot_spacing_ns = knot_spacing_ns;
   options.pose_noise = {o.position_sigma_m, o.rotation_sigma_rad};
+  options.estimate_noise = false;  // the simulated noise is known; the demo times one fit of each kind
   options.threads = o.threads;
   ImuFitOptions imu;
   imu.noise = scenario.imu_noise;
@@ -270,7 +271,7 @@ void run_demo(const DemoOptions& o) {
                   {"rotation_sigma_rad", o.rotation_sigma_rad}};
     j["fit"] = {{"model", to_name(options.model)},
                 {"order", kDemoOrder},
-                {"knot_spacing_s", ns_to_seconds(options.knot_spacing_ns)},
+                {"knot_spacing_s", ns_to_seconds(ours.dt_ns)},
                 {"control_points", ours.num_control_points}};
     j["true_gyroscope_bias_mean"] = json_vector(true_bg);
     j["true_accelerometer_bias_mean"] = json_vector(true_ba);
@@ -309,7 +310,7 @@ void run_demo(const DemoOptions& o) {
         << " Hz, sigma " << fixed(o.position_sigma_m * 1e3, 2) << " mm, " << fixed(o.rotation_sigma_rad * 1e3, 2)
         << " mrad\n"
         << "fit: split R3xSO3 spline, order " << kDemoOrder << ", knots every "
-        << fixed(ns_to_seconds(options.knot_spacing_ns), 3) << " s (" << ours.num_control_points
+        << fixed(ns_to_seconds(ours.dt_ns), 3) << " s (" << ours.num_control_points
         << " control points), constant biases, gravity direction estimated\n\n"
         << "                              analytic     autodiff\n";
     const auto row = [&](const std::string& label, double a, double b, int decimals) {

@@ -41,7 +41,7 @@ struct FitCommandOptions {
   std::optional<std::string> report_json_path;
   TrajectoryModel model = TrajectoryModel::kSplit;
   int order = 4;
-  double knot_spacing_s = 0.1;
+  std::string knot_spacing = "auto";  ///< "auto" or seconds
   double position_sigma_m = 0.01, rotation_sigma_rad = 0.01;
   bool estimate_biases = true, estimate_gravity = true, estimate_time_offset = false;
   double max_time_offset_s = 0.05;
@@ -59,7 +59,8 @@ struct FitCommandOptions {
   double from_s = 0.0;
   std::optional<double> duration_s;
   bool quiet = false;
-  bool estimate_noise = false;
+  bool estimate_noise = FitOptions{}.estimate_noise;
+  bool bridge_gaps = true;
 };
 
 PoseFormat pose_format(const std::string& name) {
@@ -103,7 +104,8 @@ void run_fit(const FitCommandOptions& o) {
   options.model = o.model;
   options.order = o.order;
   options.estimate_noise = o.estimate_noise;
-  options.knot_spacing_ns = seconds_option_to_ns(o.knot_spacing_s, "--knot-spacing");
+  if (o.knot_spacing != "auto") options.knot_spacing_ns = seconds_option_to_ns(std::stod(o.knot_spacing), "--knot-spacing");
+  options.bridge_gaps = o.bridge_gaps;
   options.pose_noise = {o.position_sigma_m, o.rotation_sigma_rad};
   options.duplicates = read_options.duplicates;
   options.jacobians = o.jacobians;
@@ -165,7 +167,7 @@ void run_fit(const FitCommandOptions& o) {
   options.interval_begin_ns = input.poses.front().t_ns;
   options.interval_end_ns = input.poses.back().t_ns;
   if (o.imu_path) {
-    input.imu = inside(all_imu, first, last);
+    input.imu = all_imu;  // the fitter leaves out (and counts) those outside the poses' window
     options.out_of_range = OutOfRangePolicy::kDrop;
   }
 
@@ -202,7 +204,8 @@ void run_fit(const FitCommandOptions& o) {
                   {"max_quaternion_norm_error", pose_report.max_quaternion_norm_error},
                   {"imu", o.imu_path ? nlohmann::ordered_json(*o.imu_path) : nlohmann::ordered_json(nullptr)},
                   {"imu_read", all_imu.size()},
-                  {"imu_in_window", input.imu.size()},
+                  {"imu_used", input.imu.size() - result.report.dropped_imu - result.report.duplicate_imu},
+                  {"imu_outside_window", result.report.dropped_imu},
                   {"window_begin_ns", first},
                   {"window_end_ns", last}};
     j["output"] = o.out_path;
@@ -221,11 +224,13 @@ void run_fit(const FitCommandOptions& o) {
   }
   text << "\n";
   if (o.imu_path) {
-    text << "imu: " << *o.imu_path << ", " << all_imu.size() << " read, " << input.imu.size()
-         << " in the window; noise " << *o.imu_noise_path << "\n";
+    text << "imu: " << *o.imu_path << ", " << all_imu.size() << " read, "
+         << input.imu.size() - result.report.dropped_imu - result.report.duplicate_imu << " used, "
+         << result.report.dropped_imu << " outside the poses' window; noise " << *o.imu_noise_path << "\n";
   }
-  text << "model: " << to_name(o.model) << ", order " << o.order << ", knot spacing " << options.knot_spacing_ns
-       << " ns, " << to_name(o.jacobians) << " Jacobians";
+  text << "model: " << to_name(o.model) << ", order " << o.order << ", knot spacing " << result.report.dt_ns
+       << " ns (" << (options.knot_spacing_ns ? "--knot-spacing " + o.knot_spacing : "auto") << "), "
+       << to_name(o.jacobians) << " Jacobians";
   if (o.jacobians == JacobianMode::kAnalytic) text << ", " << to_name(o.residual_blocks) << " residual blocks";
   text << "\n"
        << format_report(result.report) << "wrote " << o.out_path << "\n";
@@ -283,9 +288,15 @@ void add_fit_command(CLI::App& app) {
                       std::to_string(kMaxAutodiffFitOrder) + " with autodiff")
       ->check(integer_in(kMinFitOrder, kMaxFitOrder))
       ->capture_default_str();
-  fit->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing in SECONDS (rounded to whole ns)")
-      ->check(positive_number())
+  fit->add_option("--knot-spacing", o->knot_spacing,
+                  "auto: chosen from the data by held-out residuals (the report says which and why); or the "
+                  "largest knot spacing in SECONDS (rounded to whole ns; shortened so that whole segments span "
+                  "the poses exactly)")
+      ->check(word_or_positive_number("auto"))
       ->capture_default_str();
+  fit->add_flag("--bridge-gaps,!--no-bridge-gaps", o->bridge_gaps,
+                "where a gap leaves knots without measurements, add a weak acceleration prior with densities "
+                "from the data (default on; off: such gaps are an error)");
   fit->add_option("--position-sigma", o->position_sigma_m, "pose position noise per axis [m]")
       ->check(positive_number())
       ->capture_default_str();
@@ -318,9 +329,10 @@ void add_fit_command(CLI::App& app) {
       ->delimiter(',')
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_flag("--estimate-noise", o->estimate_noise,
+  fit->add_flag("--estimate-noise,!--no-estimate-noise", o->estimate_noise,
                 "estimate each sensor's noise level (position, rotation, gyroscope, accelerometer) from its "
-                "residuals, re-fitting until the scales settle; the report gives each sensor's scale");
+                "residuals, re-fitting until the scales settle, the given sigmas and IMU noise being start "
+                "values; the report gives each sensor's scale (default on; off: the given noise is the model)");
   add_choice_option(fit, o->loss, "robust loss on the measurements");
   fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")
       ->check(positive_number())

@@ -32,6 +32,14 @@ inline CLI::Validator positive_number(std::optional<double> max = std::nullopt) 
       max ? "in (0, " + shortest(*max) + "]" : "> 0");
 }
 
+/// The word `word` (e.g. "auto"), or a finite number > 0.
+inline CLI::Validator word_or_positive_number(std::string word) {
+  const CLI::Validator number = positive_number();
+  return CLI::Validator(
+      [word, number](std::string& text) -> std::string { return text == word ? std::string() : number(text); },
+      word + " or > 0");
+}
+
 /// A finite number >= 0.
 inline CLI::Validator non_negative_number() {
   return CLI::Validator(

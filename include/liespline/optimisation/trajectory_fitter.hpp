@@ -4,7 +4,7 @@
 // IMU biases, gravity on the sphere, an IMU-to-body rotation and an IMU clock offset.
 //
 //   FitInput input{poses, imu};
-//   FitOptions options;                              // split model, K = 4, Δt = 100 ms
+//   FitOptions options;                              // split model, K = 4, knot spacing chosen from the data
 //   options.imu = ImuFitOptions{.noise = io::read_imu_noise("sensor.yaml")};
 //   const FitResult fit = fit_trajectory(input, options);
 //   std::cout << format_report(fit.report);
@@ -124,9 +124,12 @@ struct ImuFitOptions {
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
   bool estimate_gravity = true;
   bool estimate_imu_rotation = false;  ///< estimate R_BI (starting from imu_to_body)
-  /// Estimate the IMU clock offset τ [s] (start initial_time_offset_s), bounded by
-  /// |τ| ≤ max_time_offset_s. IMU samples whose t + τ could leave the spline (within
-  /// max_time_offset_s of its ends) are left out and counted in FitReport::imu_outside_time_offset_margin.
+  /// Estimate the IMU clock offset τ [s], bounded by |τ| ≤ max_time_offset_s. The fit first solves
+  /// with τ held at initial_time_offset_s, then frees τ from that minimum, so its final cost is
+  /// never above the fit without the offset (FitReport::final_cost_without_time_offset): the same
+  /// residuals, none dropped; an IMU sample whose t + τ falls outside the spline's interval is
+  /// evaluated on the end segment's polynomial continued past the end. τ enters every residual
+  /// continuously (through the time Jacobian); the report gives τ with its posterior σ.
   bool estimate_time_offset = false;
   double initial_time_offset_s = 0.0;
   double max_time_offset_s = 0.05;
@@ -158,9 +161,15 @@ struct FitOptions {
   TrajectoryModel model = TrajectoryModel::kSplit;
   int order = 4;                             ///< spline order K (degree K − 1), one of kFitOrders
                                              ///< (fit_orders.hpp; kAutodiffFitOrders with autodiff)
-  TimeNs knot_spacing_ns = 100'000'000;      ///< Δt [ns], > 0
+  /// The largest knot spacing Δt [ns], > 0; std::nullopt (the default): chosen from the data by
+  /// held-out residuals (docs/fitting.md, "Knot spacing"): fits on every other measurement with
+  /// Δt = kAutoKnotSpacingStartNs, halved while the residuals at the left-out measurements
+  /// improve (FitReport::knot_spacing_trials). Either way the spacing is shortened (by less than
+  /// Δt/segments) so that a whole number of segments spans the interval exactly.
+  std::optional<TimeNs> knot_spacing_ns;
   /// The spline's interval [t_min, t_max]; each unset end defaults to the earliest / latest
-  /// measurement used. t0 = t_min and the fewest control points that reach t_max (KnotGrid::covering).
+  /// measurement used. t0 = t_min, and the last knot is t_max (to within 1 ns per segment): no
+  /// stretch of the spline lies beyond the data.
   std::optional<TimeNs> interval_begin_ns, interval_end_ns;
   OutOfRangePolicy out_of_range = OutOfRangePolicy::kThrow;
   /// Equal consecutive time stamps within a list: kError throws (naming both), kKeepFirst keeps
@@ -174,6 +183,12 @@ struct FitOptions {
 
   std::optional<ImuFitOptions> imu;  ///< IMU residuals only when set (and FitInput::imu not empty)
   std::optional<SmoothnessPrior> smoothness;
+  /// Without a smoothness prior: when some control point has no measurement inside its support
+  /// (a gap in the data), add an acceleration prior whose densities come from the data (the RMS
+  /// of the initial trajectory's acceleration and angular acceleration, times √1 s: a weak prior
+  /// that the measurements dominate wherever there are any), reported in FitReport::bridging_prior.
+  /// false: such a gap is an InvalidArgument naming it.
+  bool bridge_gaps = true;
 
   JacobianMode jacobians = JacobianMode::kAnalytic;
   ResidualBlocks residual_blocks = ResidualBlocks::kPerSegment;  ///< with JacobianMode::kAnalytic
@@ -189,12 +204,26 @@ struct FitOptions {
   /// rotation, gyroscope, accelerometer; the IMU's white-noise densities) scaled by its normalised
   /// residual RMS until no scale changes by more than 2 % (at most kMaxNoiseRounds fits). The
   /// report gives the scales (SensorResidualRms::sigma_scale); docs/fitting.md has the method.
-  bool estimate_noise = false;
+  /// On by default: the given σ are then start values, and the sensors are weighted by what their
+  /// data show (a motion-capture system's σ is rarely known, and an IMU's static sensor.yaml
+  /// values leave out vibration). false: the given σ are the noise model.
+  bool estimate_noise = true;
   std::function<void(const FitProgress&)> progress;  ///< called once per solver iteration
 };
 
 /// The most fits FitOptions::estimate_noise makes.
 inline constexpr int kMaxNoiseRounds = 8;
+
+/// The automatic knot spacing (FitOptions::knot_spacing_ns unset): the first, coarsest trial [ns];
+/// the search halves it while some sensor's held-out residual RMS improves by more than
+/// kKnotSearchImprovement and their geometric mean improves at all, and takes the trial with the
+/// lowest geometric mean. Trials stop at kMinSamplesPerKnot samples of the densest list per knot.
+inline constexpr TimeNs kAutoKnotSpacingStartNs = 400'000'000;
+inline constexpr double kKnotSearchImprovement = 0.10;
+inline constexpr double kMinSamplesPerKnot = 2.0;
+/// The most control points a fit lays out (about 1 GB of Ceres' structures per million): a time
+/// span that would need more is an InvalidArgument naming the span, the spacing and this limit.
+inline constexpr std::size_t kMaxControlPoints = 2'000'000;
 
 /// Measurements, each list sorted by strictly increasing time (equal times: FitOptions::duplicates),
 /// all values finite. Rotations are SO3d, unit by construction; the fitter re-checks the norm.
@@ -248,18 +277,36 @@ struct MeasurementGap {
 /// Consecutive samples further apart than this many median sampling periods leave a gap.
 inline constexpr double kGapFactor = 5.0;
 
+/// One fit of the automatic knot-spacing search: on every other measurement, with the residuals at
+/// the ones left out (per sensor, against its noise model as in FitReport::residual_rms).
+struct KnotSpacingTrial {
+  TimeNs dt_ns = 0;
+  std::vector<SensorResidualRms> held_out;
+  double score = 0.0;   ///< mean over the sensors of log(held-out normalised RMS); lower is better
+  bool chosen = false;
+};
+
 /// Where Ceres spent a solve's time (sums over all solves) [s], from ceres::Solver::Summary.
 struct SolveTimes {
   double residual_evaluation_s = 0.0;  ///< residuals alone (line searches, cost checks of a step)
   double jacobian_evaluation_s = 0.0;  ///< residuals with Jacobians
   double linear_solver_s = 0.0;        ///< forming and solving the normal equations
   double other_s = 0.0;                ///< the rest of Ceres' total (preprocessing, bookkeeping)
+
+  SolveTimes& operator+=(const SolveTimes& o) {
+    residual_evaluation_s += o.residual_evaluation_s;
+    jacobian_evaluation_s += o.jacobian_evaluation_s;
+    linear_solver_s += o.linear_solver_s;
+    other_s += o.other_s;
+    return *this;
+  }
 };
 
 struct FitReport {
-  int iterations = 0;            ///< LM iterations (all solves, if the time offset needed re-solves)
-  int solves = 0;                ///< Ceres solves: 1, more when τ moved measurements across knots
-                                 ///< or FitOptions::estimate_noise re-fitted
+  int iterations = 0;            ///< LM iterations (all solves of the final fit and of estimate_noise)
+  int solves = 0;                ///< Ceres solves: 1; 2 or more with the time offset (held, then free,
+                                 ///< then again while τ moves measurements across knots);
+                                 ///< more when FitOptions::estimate_noise re-fitted
   int noise_rounds = 0;          ///< fits made by FitOptions::estimate_noise (0 when it is off)
   double solve_time_s = 0.0;     ///< Ceres total time (all solves) [s]
   SolveTimes solve_times;        ///< solve_time_s broken down
@@ -270,14 +317,24 @@ struct FitReport {
   std::vector<SensorResidualRms> residual_rms;  ///< one entry per sensor used
   std::vector<FitWarning> warnings;             ///< sensors far from their noise model (noise_model_warnings)
   std::vector<MeasurementGap> gaps;             ///< in the measurements used, in time order per list
+  /// The automatic knot spacing's fits, coarsest first (empty with a given spacing), and why the
+  /// spacing dt_ns was chosen, in words.
+  std::vector<KnotSpacingTrial> knot_spacing_trials;
+  std::string knot_spacing_choice;
+  /// The acceleration prior FitOptions::bridge_gaps added, if any.
+  std::optional<SmoothnessPrior> bridging_prior;
   /// Constant bias, or the time average of the bias spline [rad/s], [m/s²] (IMU frame).
   std::optional<Eigen::Vector3d> gyroscope_bias, accelerometer_bias;
   std::optional<Eigen::Vector3d> gravity;      ///< world gravity g [m/s²] (accelerometer used)
   std::optional<double> imu_time_offset_s;     ///< τ [s] (IMU used)
+  /// Posterior σ of τ [s] from the solve's covariance (ceres::Covariance), under the noise model
+  /// as given (see SensorResidualRms::normalised_rms); unset if τ was not estimated or is not observable.
+  std::optional<double> imu_time_offset_sigma_s;
+  /// With τ estimated: the final cost of the first solve, τ held at its start value.
+  std::optional<double> final_cost_without_time_offset;
   std::optional<SO3d> imu_to_body;             ///< R_BI (IMU used)
   std::size_t dropped_poses = 0, dropped_imu = 0;  ///< outside the interval (OutOfRangePolicy::kDrop)
   std::size_t duplicate_poses = 0, duplicate_imu = 0;  ///< skipped by io::DuplicatePolicy::kKeepFirst
-  std::size_t imu_outside_time_offset_margin = 0;  ///< see ImuFitOptions::estimate_time_offset
   TimeNs t_min_ns = 0, t_max_ns = 0, dt_ns = 0;     ///< the spline's interval and knot spacing
   int order = 0;
   std::size_t num_control_points = 0;
