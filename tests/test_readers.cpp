@@ -274,15 +274,16 @@ TEST(Tum, TimesMustIncreaseAndDuplicatesFollowThePolicy) {
 }
 
 TEST(Tum, QuaternionsWithinToleranceAreNormalisedOthersNamed) {
-  const double off = 5e-7;  // inside the default 1e-6
+  const double off = 5e-7;  // inside the group's 1e-6: kept bit for bit
   const auto read = tum("1.0 0 0 0 0 0 0 " + io::format_double(1.0 + off) + "\n");
   EXPECT_EQ(read.samples[0].rotation.parameters(), Eigen::Vector4d(0, 0, 0, 1));
   EXPECT_NEAR(read.report.max_quaternion_norm_error, off, 1e-15);
   const std::string far = "1.0 0 0 0 0.6 0 0 0.8001";
-  expect_text_error([&] { tum(far); }, 1, column_of(far, "0.6"),
+  const io::ReadOptions strict{.quaternion_norm_tolerance = SO3d::kUnitNormTolerance};
+  expect_text_error([&] { tum(far, strict); }, 1, column_of(far, "0.6"),
                     {"has norm 1.00008", "expected |norm - 1| <= 9.9999999999999995e-07",
-                     "ReadOptions::quaternion_norm_tolerance"});
-  // An explicit looser tolerance accepts it and normalises.
+                     "Python keyword quaternion_norm_tolerance"});
+  // The looser (default) tolerance accepts it and normalises.
   const auto loose = tum(far, {.quaternion_norm_tolerance = io::kRoundedQuaternionTolerance});
   EXPECT_NEAR(loose.samples[0].rotation.parameters().norm(), 1.0, 1e-15);
   EXPECT_NEAR(loose.samples[0].rotation.parameters()(0), 0.6 / std::hypot(0.6, 0.8001), 1e-15);
@@ -433,7 +434,7 @@ TEST(CsvColumns, NonFiniteValuesFollowThePolicy) {
     std::istringstream in(text);
     return io::read_csv_columns(in, "nan.csv", selection, {.non_finite = policy});
   };
-  expect_text_error([&] { read(io::NonFinitePolicy::kError); }, 3, 3, {"column 'a'", "'nan' is not finite", "kSkipRow"});
+  expect_text_error([&] { read(io::NonFinitePolicy::kError); }, 3, 3, {"column 'a'", "'nan' is not finite", "--non-finite skip"});
   const auto skipped = read(io::NonFinitePolicy::kSkipRow);
   EXPECT_EQ(skipped.t_ns, (std::vector<TimeNs>{1, 4}));
   EXPECT_EQ(skipped.report.skipped_non_finite_lines, (std::vector<std::size_t>{3, 4}));
@@ -486,7 +487,8 @@ TEST(CsvPoses, BadQuaternionsNonFiniteValuesAndColumnListsAreNamed) {
   const std::string header = "t_ns,tx,ty,tz,qx,qy,qz,qw\n";
   const std::string good = "1000,0,0,0,0,0,0,1\n";
   const std::string far = "2000,0,0,0,0.6,0,0,0.8001";
-  expect_text_error([&] { csv_poses(header + good + far + "\n"); }, 3, column_of(far, "0.6"),
+  const io::ReadOptions strict{.quaternion_norm_tolerance = SO3d::kUnitNormTolerance};
+  expect_text_error([&] { csv_poses(header + good + far + "\n", {}, strict); }, 3, column_of(far, "0.6"),
                     {"has norm 1.00008", "expected |norm - 1| <= 9.9999999999999995e-07"});
   const auto loose = csv_poses(header + good + far + "\n", {}, {.quaternion_norm_tolerance = io::kRoundedQuaternionTolerance});
   EXPECT_NEAR(loose.samples[1].rotation.parameters().norm(), 1.0, 1e-15);
@@ -577,34 +579,37 @@ TEST(ImuNoise, KalibrStyleWithoutTransformAndWithTagAndDocumentMarkers) {
   EXPECT_TRUE(imu_noise(tagged).T_BS.has_value());
 }
 
-TEST(ImuNoise, UnsupportedOrInvalidYamlIsNamed) {
+TEST(ImuNoise, InvalidYamlOrValuesAreNamed) {
   const std::string base = kSensorYaml;
   const auto with = [&](const std::string& from, const std::string& to) {
     std::string text = base;
     text.replace(text.find(from), from.size(), to);
     return text;
   };
-  expect_text_error([&] { imu_noise(with("  cols: 4", "\tcols: 4")); }, 6, 1, {"tab in indentation"});
+  // yaml-cpp reads all of YAML: flow maps and anchors in keys we ignore are fine.
+  EXPECT_EQ(imu_noise(with("sensor_type: imu", "sensor_type: {a: 1}")).rate_hz, 200.0);
+  EXPECT_EQ(imu_noise(with("sensor_type: imu", "sensor_type: &a imu")).rate_hz, 200.0);
   expect_text_error([&] { imu_noise(with("rate_hz: 200", "rate_hz: -200")); }, 12, 10, {"rate_hz = -200 must be > 0"});
   expect_text_error([&] { imu_noise(with("rate_hz: 200", "rate_hz: fast")); }, 12, 10, {"rate_hz", "'fast'"});
-  expect_text_error([&] { imu_noise(with("rate_hz: 200", "rate_hz: [200]")); }, 12, 1, {"must be a single value"});
+  expect_text_error([&] { imu_noise(with("rate_hz: 200", "rate_hz: [200]")); }, 12, 10, {"must be a single value"});
   expect_text_error([&] { imu_noise(with("rate_hz: 200\n", "")); }, 16, 1, {"missing key 'rate_hz'", "update_rate"});
-  expect_text_error([&] { imu_noise(with("sensor_type: imu", "- imu")); }, 3, 1, {"block lists"});
-  expect_text_error([&] { imu_noise(with("sensor_type: imu", "sensor_type: {a: 1}")); }, 3, 14, {"flow maps"});
-  expect_text_error([&] { imu_noise(with("sensor_type: imu", "sensor_type: &a imu")); }, 3, 14, {"anchors"});
-  expect_text_error([&] { imu_noise(with("sensor_type: imu", "sensor_type imu")); }, 3, 1,
-                    {"expected 'key: value'", "'sensor_type imu'"});
   expect_text_error([&] { imu_noise(with("comment:", "rate_hz: 1\ncomment:")); }, 13, 1,
                     {"duplicate key 'rate_hz'", "already set on line 4"});
-  expect_text_error([&] { imu_noise(with("  rows: 4", "    rows: 4")); }, 7, 5, {"only one level of nesting"});
-  expect_text_error([&] { imu_noise(with("0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.0, 1.0")); }, 17, 1,
-                    {"list opened on line 8 is not closed"});
-  expect_text_error([&] { imu_noise(with("0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 1.0]")); }, 8, 3, {"has 15 values; expected 16"});
+  expect_text_error([&] { imu_noise(with("0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 1.0]")); }, 8, 9, {"has 15 values; expected 16"});
   expect_text_error([&] { imu_noise(with("0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.0, 2.0]")); }, 11, 10, {"bottom row"});
   expect_text_error([&] { imu_noise(with("data: [0.0, -1.0", "data: [0.0, -2.0")); }, 8, 10, {"not a rotation"});
-  expect_text_error([&] { imu_noise(with("%YAML:1.0", "%TAG ! x")); }, 1, 1, {"unsupported directive"});
-  expect_text_error([&] { imu_noise(base + "---\nrate_hz: 1\n"); }, 17, 1, {"second document"});
+  expect_text_error([&] { imu_noise(base + "---\nrate_hz: 1\n"); }, 18, 1, {"second document"});
   expect_text_error([&] { imu_noise("# nothing\n"); }, 2, 1, {"no keys"});
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"  cols: 4", "\tcols: 4"}, {"sensor_type: imu", "- imu"}, {"  rows: 4", "    rows: 4"},
+           {"0.0, 0.0, 0.0, 1.0]", "0.0, 0.0, 0.0, 1.0"}}) {
+    try {
+      imu_noise(with(from, to));
+      ADD_FAILURE() << "accepted: " << to;
+    } catch (const io::TextFormatError& e) {
+      EXPECT_GE(e.line(), 3u) << e.what();  // at or after the edited line (3 or later)
+    }
+  }
 }
 
 // ---- robustness: corrupted inputs give a FormatError or a result, nothing else ----

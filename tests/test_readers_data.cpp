@@ -53,13 +53,15 @@ io::ReadResult<io::ImuSample> expect_euroc_imu(const fs::path& file, std::size_t
 }
 
 const io::ReadOptions kRounded{.quaternion_norm_tolerance = io::kRoundedQuaternionTolerance};
+// The group's own tolerance, which the readers' default (kRoundedQuaternionTolerance) replaced.
+const io::ReadOptions kStrict{.quaternion_norm_tolerance = SO3d::kUnitNormTolerance};
 
 TEST(SharedData, TumFr1XyzParsesWithItsRoundedQuaternions) {
   REQUIRE_SHARED_DATA(dir);
   const fs::path file = dir / "tum-rgbd/fr1_xyz_groundtruth.txt";
-  // 4-decimal quaternions are off unit norm by more than the default 1e-6: named, not bent.
+  // 4-decimal quaternions are off unit norm by more than the group's 1e-6: named, not bent.
   try {
-    io::read_tum_trajectory(file);
+    io::read_tum_trajectory(file, kStrict);
     ADD_FAILURE() << "the default tolerance accepted 4-decimal quaternions";
   } catch (const io::TextFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("has norm"), std::string::npos) << e.what();
@@ -136,7 +138,7 @@ TEST(SharedData, EurocV101ImuAndSensorYaml) {
 TEST(SharedData, EurocV102StateGroundTruthWithVelocityAndBiases) {
   REQUIRE_SHARED_DATA(dir);
   const fs::path file = dir / "euroc-v1_02_medium/state_groundtruth_estimate0.csv";
-  EXPECT_THROW(io::read_euroc_ground_truth(file), io::TextFormatError);  // 6-decimal quaternions, default 1e-6
+  EXPECT_THROW(io::read_euroc_ground_truth(file, kStrict), io::TextFormatError);  // 6-decimal quaternions, 1e-6
   const auto read = io::read_euroc_ground_truth(file, kRounded);
   ASSERT_EQ(read.samples.size(), 16702u);
   const auto& first = read.samples.front();

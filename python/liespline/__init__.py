@@ -36,10 +36,14 @@ from ._core import (
     __version__,
     from_json,
     load,
+    read_csv_imu,
+    read_csv_poses,
     read_euroc_ground_truth,
     read_euroc_imu,
+    read_euroc_poses,
     read_imu_noise,
     read_tum_trajectory,
+    time_grid_ns,
 )
 
 try:  # built when the C++ Ceres layer (liespline::fit) is
@@ -64,10 +68,14 @@ __all__ = [
     "__version__",
     "from_json",
     "load",
+    "read_csv_imu",
+    "read_csv_poses",
     "read_euroc_ground_truth",
     "read_euroc_imu",
+    "read_euroc_poses",
     "read_imu_noise",
     "read_tum_trajectory",
+    "time_grid_ns",
 ]
 if "fit_trajectory" in globals():
     __all__ += ["FIT_CHOICES", "FitReport", "FitWarning", "MeasurementGap", "SensorResidualRms", "SolveTimes",

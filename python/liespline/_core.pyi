@@ -1,7 +1,7 @@
 """Type hints of the extension module liespline._core (re-exported by the package liespline)."""
 
 import os
-from typing import Any, Callable, ClassVar, Iterable, Mapping, Optional, Self, Tuple, Union
+from typing import Any, Callable, ClassVar, Iterable, Mapping, Optional, Self, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -126,23 +126,57 @@ def load(path: PathLike) -> Spline:
 def from_json(text: str, source: str = "<string>") -> Spline: ...
 
 ROUNDED_QUATERNION_TOLERANCE: float
-"""1e-3: a quaternion-norm tolerance for files that print 4-6 decimals (TUM, EuRoC)."""
+"""1e-3, the one quaternion unit-norm tolerance of every file reader (and the CLI): dataset files
+print 4-6 decimals (|norm - 1| up to ~1.5e-4), a wrong column order is off by far more."""
 
 def read_tum_trajectory(
-    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-6
+    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-3,
+    non_finite: str = "error"
 ) -> dict[str, Any]:
-    """{'t_ns': (M,) int64, 'quaternion': (M, 4), 'position': (M, 3), 'report': dict}."""
+    """{'t_ns': (M,) int64, 'quaternion': (M, 4), 'position': (M, 3), 'report': dict}.
+    non_finite='skip' leaves rows with nan/inf out (report['skipped_non_finite_lines'])."""
 
 def read_euroc_ground_truth(
-    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-6
+    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-3,
+    non_finite: str = "error"
 ) -> dict[str, Any]:
     """{'t_ns', 'quaternion', 'position', 'velocity', 'gyroscope_bias', 'accelerometer_bias', 'report'}."""
 
-def read_euroc_imu(path: PathLike, *, duplicates: str = "error") -> dict[str, Any]:
+def read_euroc_poses(
+    path: PathLike, *, duplicates: str = "error", quaternion_norm_tolerance: float = 1e-3,
+    non_finite: str = "error"
+) -> dict[str, Any]:
+    """The poses of an EuRoC/TUM-VI mocap0/data.csv (8 columns) or ground truth (17):
+    {'t_ns', 'quaternion', 'position', 'report'}."""
+
+def read_csv_poses(
+    path: PathLike, *, time_column: str = "t_ns", time_unit: str = "ns",
+    columns: Sequence[str] = ("tx", "ty", "tz", "qx", "qy", "qz", "qw"), duplicates: str = "error",
+    quaternion_norm_tolerance: float = 1e-3, non_finite: str = "error"
+) -> dict[str, Any]:
+    """Poses from a CSV with named columns; header units [ns]/[s], [m]/[mm] are applied.
+    The layout of read_tum_trajectory."""
+
+def read_euroc_imu(path: PathLike, *, duplicates: str = "error", non_finite: str = "error") -> dict[str, Any]:
     """{'t_ns': (M,) int64, 'gyro': (M, 3), 'accel': (M, 3), 'report': dict}."""
 
+def read_csv_imu(
+    path: PathLike, *, time_column: str = "t_ns", time_unit: str = "ns",
+    columns: Sequence[str] = ("gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"),
+    duplicates: str = "error", non_finite: str = "error"
+) -> dict[str, Any]:
+    """IMU samples from a CSV with named columns; header units [rad/s]/[deg/s], [m/s^2]/[g] are
+    applied. The layout of read_euroc_imu."""
+
+def time_grid_ns(
+    begin_ns: int, end_ns: int, *, count: int | None = None, period_ns: int | None = None
+) -> npt.NDArray[np.int64]:
+    """Exact int64 sample times from begin_ns to end_ns (both ends included with count; begin +
+    i*period_ns up to end with period_ns), where a float64 linspace over epoch ns loses the ends."""
+
 def read_imu_noise(path: PathLike) -> dict[str, Any]:
-    """The noise densities, random walks, rate_hz and T_BS ((4, 4) or None) of a sensor.yaml."""
+    """The noise densities, random walks, rate_hz and T_BS ((4, 4) or None) of an EuRoC sensor.yaml
+    or a Kalibr imu.yaml (update_rate; no T_BS)."""
 
 FIT_CHOICES: dict[str, tuple[str, ...]]
 """The names each choice of fit_trajectory takes, keyed by keyword ('model', 'jacobians',

@@ -1,5 +1,6 @@
 #include "errors.hpp"
 
+#include <cstring>
 #include <string>
 
 #include "liespline/io/io_errors.hpp"
@@ -29,7 +30,12 @@ py::handle new_exception(py::module_& m, const char* name, py::tuple bases, cons
 
 /// Raises type(message) with extra attributes.
 void raise(py::handle type, const char* message, const py::dict& attributes = {}) {
-  py::object instance = type(message);
+  // The readers escape what they quote, but a path or a foreign message may still hold bytes that
+  // are not UTF-8: show them escaped rather than fail with UnicodeDecodeError instead of this error.
+  py::object text = py::reinterpret_steal<py::object>(
+      PyUnicode_DecodeUTF8(message, static_cast<Py_ssize_t>(std::strlen(message)), "backslashreplace"));
+  if (!text) throw py::error_already_set();
+  py::object instance = type(text);
   for (const auto& [key, value] : attributes) instance.attr(key) = value;
   PyErr_SetObject(type.ptr(), instance.ptr());
 }

@@ -108,3 +108,94 @@ def test_round_trips_are_bit_for_bit(tmp_path, group):
     assert liespline.load(path).to_json() == spline.to_json() == path.read_text()
     assert '"format": "liespline-spline/1"' in path.read_text()
     assert ('"dim": 5' in path.read_text()) == (group == "Rn")
+
+
+# ---- measurement-file readers: the real layouts and bad input ----
+
+MOCAP_HEADER = "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n"
+
+
+def test_euroc_mocap_and_non_finite_rows(tmp_path):
+    path = tmp_path / "mocap.csv"
+    path.write_text(MOCAP_HEADER + "1403715273262142976,0.5,-1.25,2,0.6,0,0.8,0\n"
+                    "1403715273272142976,nan,nan,nan,nan,nan,nan,nan\n1403715273282142976,1,0,0,1,0,0,0\n")
+    with pytest.raises(liespline.FormatError, match="non_finite='skip'") as e:
+        liespline.read_euroc_poses(path)
+    assert (e.value.line, e.value.column) == (3, 21) and "NonFinitePolicy" not in str(e.value)
+    poses = liespline.read_euroc_poses(path, non_finite="skip")
+    assert poses["t_ns"].dtype == np.int64 and poses["t_ns"].tolist() == [1403715273262142976, 1403715273282142976]
+    np.testing.assert_array_equal(poses["quaternion"][0], [0, 0.8, 0, 0.6])  # file w first, memory w last
+    assert poses["report"]["skipped_non_finite_lines"] == [3]
+    with pytest.raises(liespline.InvalidArgumentError, match="non_finite = 'keep' is invalid"):
+        liespline.read_euroc_poses(path, non_finite="keep")
+
+
+def test_csv_poses_and_imu_with_units(tmp_path):
+    poses = tmp_path / "poses.csv"
+    poses.write_text("time [s],qw,qx,qy,qz,x [mm],y [mm],z [mm]\n1.5,1,0,0,0,1000,-20,3\n2.000000001,1,0,0,0,0,0,0\n")
+    read = liespline.read_csv_poses(poses, time_column="time", columns=["x", "y", "z", "qx", "qy", "qz", "qw"])
+    assert read["t_ns"].tolist() == [1_500_000_000, 2_000_000_001]
+    np.testing.assert_array_equal(read["position"][0], [1000 * 1e-3, -20 * 1e-3, 3 * 1e-3])
+    imu = tmp_path / "imu.csv"
+    imu.write_text("t_ns,gyro_x [deg/s],gyro_y,gyro_z,accel_x [g],accel_y,accel_z\n10,180,0,0,1,0,0\n20,0,0,0,0,0,0\n")
+    samples = liespline.read_csv_imu(imu)
+    np.testing.assert_array_equal(samples["gyro"][0], [180 * (np.pi / 180), 0, 0])
+    np.testing.assert_array_equal(samples["accel"][0], [9.80665, 0, 0])
+    imu.write_text("t_ns,gyro_x [rpm],gyro_y,gyro_z,accel_x,accel_y,accel_z\n10,1,0,0,1,0,0\n")
+    with pytest.raises(liespline.FormatError, match=r"\[rpm\]; accepted: \[rad/s\]") as e:
+        liespline.read_csv_imu(imu)
+    assert (e.value.line, e.value.column) == (1, 6)
+
+
+def test_quaternion_tolerance_is_one_constant(tmp_path):
+    assert liespline.ROUNDED_QUATERNION_TOLERANCE == 1e-3
+    assert "1e-6" not in liespline.read_tum_trajectory.__doc__ and "0.001" in liespline.read_tum_trajectory.__doc__
+    path = tmp_path / "rounded.txt"
+    path.write_text("1 0 0 0 0.7071 0 0 0.7071\n")  # 4 decimals: |norm - 1| ~ 1e-5, accepted by default
+    assert liespline.read_tum_trajectory(path)["report"]["max_quaternion_norm_error"] > 1e-6
+
+
+def test_kalibr_imu_yaml(tmp_path):
+    path = tmp_path / "imu.yaml"
+    path.write_text("accelerometer_noise_density: 1.86e-03\naccelerometer_random_walk: 4.33e-04\n"
+                    "gyroscope_noise_density: 1.87e-04\ngyroscope_random_walk: 2.66e-05\nrostopic: /imu0\n"
+                    "update_rate: 200.0\nupdate_rate: 100.0\n")
+    with pytest.raises(liespline.FormatError, match="duplicate key 'update_rate'") as e:
+        liespline.read_imu_noise(path)
+    assert e.value.line == 7
+    path.write_text(path.read_text().replace("update_rate: 100.0\n", ""))
+    noise = liespline.read_imu_noise(path)
+    assert noise["rate_hz"] == 200.0 and noise["gyroscope_random_walk"] == 2.66e-05 and noise["T_BS"] is None
+
+
+@pytest.mark.parametrize("reader", ["read_tum_trajectory", "read_euroc_ground_truth", "read_euroc_poses",
+                                    "read_csv_poses", "read_euroc_imu", "read_csv_imu", "read_imu_noise", "load"])
+def test_binary_input_raises_format_error_not_unicode_error(tmp_path, reader):
+    path = tmp_path / "garbage.bin"
+    path.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe\xc3\x28 tail")
+    with pytest.raises(liespline.FormatError) as e:
+        getattr(liespline, reader)(path)
+    assert str(e.value).isascii() and "\x00" not in str(e.value)
+
+
+def test_directory_as_input_says_so(tmp_path):
+    with pytest.raises(liespline.FileError, match="is a directory"):
+        liespline.read_tum_trajectory(tmp_path)
+
+
+def test_time_grid_is_exact_at_epoch_nanoseconds():
+    begin, end = 1_403_715_273_262_142_976, 1_403_715_283_262_142_977
+    assert int(np.linspace(begin, end, 101)[-1]) != end  # what the helper is for
+    grid = liespline.time_grid_ns(begin, end, count=101)
+    assert grid.dtype == np.int64 and len(grid) == 101
+    assert grid[0] == begin and grid[-1] == end and (np.diff(grid) > 0).all()
+    assert set(np.diff(grid).tolist()) <= {(end - begin) // 100, (end - begin) // 100 + 1}
+    stepped = liespline.time_grid_ns(begin, end, period_ns=3_000_000_000)
+    assert stepped.tolist() == [begin + k * 3_000_000_000 for k in range(4)]
+    # The whole int64 range works (128-bit arithmetic inside).
+    full = liespline.time_grid_ns(-2**63, 2**63 - 1, count=3)
+    assert full.tolist() == [-2**63, -1, 2**63 - 1]
+    with pytest.raises(liespline.InvalidArgumentError, match="exactly one of count and period_ns"):
+        liespline.time_grid_ns(0, 10)
+    with pytest.raises(liespline.InvalidArgumentError, match="so that the times are distinct"):
+        liespline.time_grid_ns(0, 10, count=12)

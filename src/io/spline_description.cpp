@@ -3,6 +3,7 @@
 
 #include "liespline/io/spline_description.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -10,12 +11,14 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
 
 #include "liespline/basis/blending_matrix.hpp"
+#include "liespline/io/text_parsing.hpp"
 
 namespace liespline::io {
 namespace {
@@ -88,7 +91,7 @@ GroupKind parse_group(const std::string& name, const std::string& source) {
   for (GroupKind group : kGroups) {
     if (group_name(group) == name) return group;
   }
-  fail(source, "unknown group \"" + name + "\"; valid groups: \"SO3\", \"SE3\", \"R3xSO3\", \"Rn\"");
+  fail(source, "unknown group \"" + escaped_text(name) + "\"; valid groups: \"SO3\", \"SE3\", \"R3xSO3\", \"Rn\"");
 }
 
 Eigen::VectorXd parse_control_point(const Json& point, std::size_t m, const SplineDescription& d) {
@@ -119,6 +122,44 @@ void check_dim(const SplineDescription& d) {
     fail(d.source, d.group == GroupKind::kRn
                        ? "dim = " + std::to_string(d.dim) + " is invalid for group Rn; it must be >= 1"
                        : "dim = " + std::to_string(d.dim) + " is only valid for group Rn");
+  }
+}
+
+// The 1-based line of the second `"key":` in the text (the parser callback does not give positions).
+std::size_t line_of_second_key(std::string_view text, const std::string& key) {
+  const std::string quoted = "\"" + key + "\"";
+  std::size_t seen = 0;
+  for (std::size_t at = text.find(quoted); at != std::string_view::npos; at = text.find(quoted, at + 1)) {
+    const std::size_t after = text.find_first_not_of(" \t\r\n", at + quoted.size());
+    if (after == std::string_view::npos || text[after] != ':' || ++seen < 2) continue;
+    return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  }
+  return 1;
+}
+
+// The spline is evaluated (cumulative form) through the increments between neighbouring control
+// points: finite control points whose increment overflows (1e308 next to -1e308), or whose
+// increment over dt overflows in a derivative up to the jerk (what `liespline eval` writes), would
+// evaluate to inf/NaN. The derivative of the cumulative basis is bounded by K/dt per order.
+void check_finite_evaluation(const SplineDescription& d) {
+  const int first_translation = d.group == GroupKind::kRn ? 0 : 4;  // quaternions are unit, increments bounded
+  const int count = parameters_per_control_point(d.group, d.dim);
+  const double rate = d.order / (static_cast<double>(d.dt_ns) * 1e-9);
+  constexpr const char* kDerivative[] = {"value", "velocity", "acceleration", "jerk"};
+  for (std::size_t m = 1; m < d.control_points.size(); ++m) {
+    for (int c = first_translation; c < count; ++c) {
+      const double increment = d.control_points[m](c) - d.control_points[m - 1](c);
+      double bound = std::abs(increment);
+      for (int n = 0; n <= 3; ++n, bound *= rate) {
+        if (std::isfinite(bound)) continue;
+        fail(d.source, "control points " + std::to_string(m - 1) + " and " + std::to_string(m) + ", value " +
+                           std::to_string(c) + " (" + format_double(d.control_points[m - 1](c)) + " then " +
+                           format_double(d.control_points[m](c)) + "): the spline's " + kDerivative[n] +
+                           " would not be finite at dt_ns = " + std::to_string(d.dt_ns) +
+                           "; neighbouring control points must differ by at most " +
+                           format_double(std::numeric_limits<double>::max() / std::pow(std::max(rate, 1.0), 3)));
+      }
+    }
   }
 }
 
@@ -165,30 +206,46 @@ void validate(const SplineDescription& d) {
       }
     }
   }
+  check_finite_evaluation(d);
 }
 
 SplineDescription parse_spline_description(std::string_view json_text, std::string source) {
+  json_text = without_byte_order_mark(json_text);
   Json root;
+  // nlohmann keeps the last of repeated keys silently; a file with two "t0_ns" is ambiguous.
+  std::set<std::string> top_level_keys;
+  std::string duplicate_key;
+  const auto note_duplicates = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::key && depth == 1 && duplicate_key.empty() &&
+        !top_level_keys.insert(parsed.get<std::string>()).second) {
+      duplicate_key = parsed.get<std::string>();
+    }
+    return true;
+  };
   try {
-    root = Json::parse(json_text.begin(), json_text.end());
+    root = Json::parse(json_text.begin(), json_text.end(), note_duplicates);
   } catch (const Json::exception& e) {
     // nlohmann names the line, column and text it stopped at (NaN is not JSON), or the number
-    // that overflows a double (1e999).
-    fail(source, std::string("not valid JSON: ") + e.what());
+    // that overflows a double (1e999); its excerpt of the text may hold raw bytes.
+    fail(source, "not valid JSON: " + escaped_text(e.what()));
+  }
+  if (!duplicate_key.empty()) {
+    fail(source + ":" + std::to_string(line_of_second_key(json_text, duplicate_key)),
+         "duplicate field \"" + escaped_text(duplicate_key) + "\"; each field may appear once");
   }
   if (!root.is_object()) fail(source, "the top level must be a JSON object, got " + shown(root));
   for (const auto& item : root.items()) {
     bool known = false;
     for (std::string_view key : kKeys) known = known || item.key() == key;
     if (!known) {
-      fail(source, "unknown field \"" + item.key() +
+      fail(source, "unknown field \"" + escaped_text(item.key()) +
                        "\"; valid fields: format, group, dim (Rn only), order, t0_ns, dt_ns, control_points");
     }
   }
 
   const std::string format = required_string(root, "format", source);
   if (format != kSplineFormat) {
-    fail(source, "unknown format \"" + format + "\"; this version reads \"" + std::string(kSplineFormat) + "\"");
+    fail(source, "unknown format \"" + escaped_text(format) + "\"; this version reads \"" + std::string(kSplineFormat) + "\"");
   }
   SplineDescription d;
   d.source = std::move(source);
@@ -239,10 +296,7 @@ std::string format_spline_description(const SplineDescription& d) {
 }
 
 SplineDescription read_spline_description(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw FileError("cannot open spline file '" + path.string() + "': " + std::strerror(errno));
-  }
+  std::ifstream in = open_text_file(path, "spline file");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw FileError("cannot read spline file '" + path.string() + "'");

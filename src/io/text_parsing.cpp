@@ -2,8 +2,12 @@
 
 #include "liespline/io/text_parsing.hpp"
 
+#include "liespline/io/read_options.hpp"
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <limits>
 #include <system_error>
@@ -101,9 +105,44 @@ std::string format_double(double value) {
   return std::string(buffer, result.ptr);
 }
 
+std::string escaped_text(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == '\t') {
+      out += "\\t";
+    } else if (byte < 0x20 || byte >= 0x7f) {
+      constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string quoted_excerpt(std::string_view text) {
   constexpr std::size_t kShown = 40;
-  return "'" + std::string(text.substr(0, kShown)) + (text.size() > kShown ? "...'" : "'");
+  return "'" + escaped_text(text.substr(0, kShown)) + (text.size() > kShown ? "...'" : "'");
+}
+
+std::string_view without_byte_order_mark(std::string_view text) {
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  return text.starts_with(kByteOrderMark) ? text.substr(kByteOrderMark.size()) : text;
+}
+
+std::ifstream open_text_file(const std::filesystem::path& path, std::string_view kind) {
+  const std::string named = kind.empty() ? std::string() : std::string(kind) + " ";
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    throw FileError("cannot open " + named + "'" + path.string() + "': it is a directory; expected a file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError("cannot open " + named + "'" + path.string() + "': " + std::strerror(errno));
+  return in;
 }
 
 TextLineReader::TextLineReader(std::istream& in, std::string source, FieldSeparator separator)
@@ -114,7 +153,7 @@ bool TextLineReader::next_line() {
     ++line_number_;
     if (!line_.empty() && line_.back() == '\r') line_.pop_back();
     // A UTF-8 byte order mark (spreadsheet exports) would otherwise glue itself to the first name.
-    if (line_number_ == 1 && line_.starts_with("\xEF\xBB\xBF")) line_.erase(0, 3);
+    if (line_number_ == 1) line_.erase(0, line_.size() - without_byte_order_mark(line_).size());
     if (trimmed(line_).empty()) continue;
     split();
     return true;
@@ -184,7 +223,7 @@ double TextLineReader::finite_number(const TextField& field, std::string_view na
   const auto named = [&] { return std::string(name) + std::string(name_suffix) + ": "; };
   if (!number.ok()) fail(field, named() + number.error);
   if (!std::isfinite(number.value)) {
-    fail(field, named() + quoted_excerpt(field.text) + " is not finite; expected a finite number");
+    fail(field, named() + quoted_excerpt(field.text) + " is not finite; expected a finite number" + std::string(kNonFiniteHint));
   }
   return number.value;
 }

@@ -2,18 +2,44 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <system_error>
 
 #include "liespline/io/io_errors.hpp"
 
+namespace liespline::io {
+
+std::string_view non_finite_policy_name(NonFinitePolicy policy) {
+  switch (policy) {
+    case NonFinitePolicy::kError: return "error";
+    case NonFinitePolicy::kKeep: return "keep";
+    case NonFinitePolicy::kSkipRow: return "skip";
+  }
+  return "?";
+}
+
+std::optional<NonFinitePolicy> non_finite_policy_named(std::string_view name) {
+  for (const auto policy : {NonFinitePolicy::kError, NonFinitePolicy::kKeep, NonFinitePolicy::kSkipRow}) {
+    if (non_finite_policy_name(policy) == name) return policy;
+  }
+  return std::nullopt;
+}
+
+}  // namespace liespline::io
+
 namespace liespline::io::detail {
+
+namespace {
+constexpr TimeNs kMaxTimeNs = std::numeric_limits<TimeNs>::max();
+}  // namespace
 
 void read_timed_rows(TextLineReader& reader, const RowFormat& format, const ReadOptions& options,
                      ReadReport& report, const std::function<bool(TimeNs)>& parse_row) {
   bool have_previous = false;
-  TimeNs previous_t = 0;
+  TimeNs first_t = 0, previous_t = 0;
+  std::size_t first_line = 0;
   std::size_t previous_line = 0;
   std::size_t kept = 0;
   // The caller may already stand on the first data line (after a header check).
@@ -41,7 +67,23 @@ void read_timed_rows(TextLineReader& reader, const RowFormat& format, const Read
       report.skipped_duplicate_lines.push_back(reader.line_number());
       continue;
     }
+    // Everything downstream takes differences of times (spans, knot counts): refuse a file whose
+    // span does not fit in int64 ns rather than let a difference overflow.
+    if (have_previous && std::uint64_t(t) - std::uint64_t(first_t) > std::uint64_t(kMaxTimeNs)) {
+      reader.fail(time_field, "time " + format_time(t, format.time_unit) + " " +
+                                  std::string(time_unit_name(format.time_unit)) + " is too far after " +
+                                  format_time(first_t, format.time_unit) + " on line " + std::to_string(first_line) +
+                                  ": the times of a file must span at most the int64 ns range, so valid times "
+                                  "here are [" + format_time(first_t, format.time_unit) + ", " +
+                                  format_time(TimeNs(std::uint64_t(first_t) + std::uint64_t(kMaxTimeNs)),
+                                              format.time_unit) + "] " +
+                                  std::string(time_unit_name(format.time_unit)));
+    }
     if (!parse_row(t)) continue;
+    if (kept == 0) {
+      first_t = t;
+      first_line = reader.line_number();
+    }
     ++kept;
     have_previous = true;
     previous_t = t;
@@ -65,6 +107,20 @@ void check_optional_header(TextLineReader& reader, const RowFormat& format, std:
   reader.next_data_line();
 }
 
+bool skip_non_finite_row(const TextLineReader& reader, std::size_t first, const ReadOptions& options,
+                         ReadReport& report) {
+  if (options.non_finite != NonFinitePolicy::kSkipRow) return false;
+  const auto& fields = reader.fields();
+  for (std::size_t i = first; i < fields.size(); ++i) {
+    const Parsed<double> number = parse_number_text(fields[i].text);
+    if (number.ok() && !std::isfinite(number.value)) {
+      report.skipped_non_finite_lines.push_back(reader.line_number());
+      return true;
+    }
+  }
+  return false;
+}
+
 Eigen::Vector3d vector3(const TextLineReader& reader, std::size_t first, std::string_view prefix) {
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i) {
@@ -82,7 +138,7 @@ SO3d unit_quaternion(const TextLineReader& reader, const TextField& first_field,
                                  ", " + format_double(q(2)) + ", " + format_double(q(3)) + ") has norm " +
                                  format_double(norm) + "; expected |norm - 1| <= " +
                                  format_double(options.quaternion_norm_tolerance) +
-                                 " (ReadOptions::quaternion_norm_tolerance)");
+                                 " (the readers' quaternion tolerance; Python keyword quaternion_norm_tolerance)");
   }
   report.max_quaternion_norm_error = std::max(report.max_quaternion_norm_error, deviation);
   // Within the group's tolerance from_parameters keeps unit-up-to-rounding quaternions bit for
@@ -112,12 +168,6 @@ void check_writable_values(const Eigen::Ref<const Eigen::VectorXd>& values, std:
     throw InvalidArgument("sample " + std::to_string(index) +
                           " has a non-finite value; a written file must hold finite numbers only");
   }
-}
-
-std::ifstream open_text_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError("cannot open '" + path.string() + "': " + std::strerror(errno));
-  return in;
 }
 
 void write_text_file(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {

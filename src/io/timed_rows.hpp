@@ -39,6 +39,11 @@ void read_timed_rows(TextLineReader& reader, const RowFormat& format, const Read
 /// Leaves the reader on the first data line (or at the end); throws for an empty input.
 void check_optional_header(TextLineReader& reader, const RowFormat& format, std::string_view format_name);
 
+/// Under NonFinitePolicy::kSkipRow: true (and the line reported) if a field from `first` on is
+/// "nan"/"inf"; the fixed-layout readers call it before parsing a row. False otherwise.
+bool skip_non_finite_row(const TextLineReader& reader, std::size_t first, const ReadOptions& options,
+                         ReadReport& report);
+
 /// Parses fields [first, first+3) as a finite vector named prefix+"x", prefix+"y", prefix+"z".
 Eigen::Vector3d vector3(const TextLineReader& reader, std::size_t first, std::string_view prefix);
 
@@ -71,9 +76,6 @@ void write_samples(std::ostream& out, std::string_view header, std::span<const S
     write_row(out, samples[i].t_ns, unit, values, separator);
   }
 }
-
-/// Opens a file for reading; FileError naming it otherwise.
-std::ifstream open_text_file(const std::filesystem::path& path);
 
 /// Writes through write(stream) into path + ".tmp" and renames it over path, so that a failed
 /// write leaves no partial file; FileError otherwise.

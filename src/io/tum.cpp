@@ -14,6 +14,7 @@ ReadResult<PoseSample> read_tum_trajectory(std::istream& in, const std::string& 
   TextLineReader reader(in, source, FieldSeparator::kWhitespace);
   ReadResult<PoseSample> result;
   detail::read_timed_rows(reader, kTumRow, options, result.report, [&](TimeNs t_ns) {
+    if (detail::skip_non_finite_row(reader, 1, options, result.report)) return false;
     const Eigen::Vector3d position = detail::vector3(reader, 1, "t");
     result.samples.push_back({t_ns, detail::unit_quaternion(reader, 4, 5, 6, 7, options, result.report), position});
     return true;
@@ -22,7 +23,7 @@ ReadResult<PoseSample> read_tum_trajectory(std::istream& in, const std::string& 
 }
 
 ReadResult<PoseSample> read_tum_trajectory(const std::filesystem::path& path, const ReadOptions& options) {
-  std::ifstream in = detail::open_text_file(path);
+  std::ifstream in = open_text_file(path);
   return read_tum_trajectory(in, path.string(), options);
 }
 

@@ -35,7 +35,8 @@ struct FitCommandOptions {
   std::string poses_path;
   std::string pose_format = "tum";
   io::PoseCsvColumns csv;
-  std::optional<std::string> imu_path, imu_noise_path;
+  std::optional<std::string> imu_path;
+  MeasurementFileOptions files;
   std::vector<double> imu_noise_scale = {1.0, 1.0};
   std::string out_path;
   std::optional<std::string> report_json_path;
@@ -68,6 +69,13 @@ PoseFormat pose_format(const std::string& name) {
 
 std::string seconds(TimeNs t) { return io::format_time(t, io::TimeUnit::kSeconds); }
 
+// ", N rows with nan/inf skipped (first on line L)" when --non-finite skip left rows out.
+std::string skipped_rows(const io::ReadReport& report) {
+  if (report.skipped_non_finite_lines.empty()) return {};
+  return ", " + std::to_string(report.skipped_non_finite_lines.size()) + " rows with nan/inf skipped (first on line " +
+         std::to_string(report.skipped_non_finite_lines.front()) + ")";
+}
+
 // Keeps the samples with from ≤ t ≤ to.
 template <class Sample>
 std::vector<Sample> inside(const std::vector<Sample>& samples, TimeNs from, TimeNs to) {
@@ -86,7 +94,7 @@ std::filesystem::path beside(const std::string& out, const std::string& suffix) 
 }
 
 void run_fit(const FitCommandOptions& o) {
-  if (o.imu_noise_path && !o.imu_path) throw_usage_error("--imu-noise needs --imu");
+  check_measurement_file_options(o.files, o.imu_path.has_value());
   if (o.jacobians == JacobianMode::kAutodiff && !is_autodiff_fit_order(o.order)) {
     throw_usage_error("--order " + std::to_string(o.order) + " with --jacobians autodiff: supported orders are [" +
                       std::to_string(kMinAutodiffFitOrder) + ", " + std::to_string(kMaxAutodiffFitOrder) + "]");
@@ -96,8 +104,7 @@ void run_fit(const FitCommandOptions& o) {
   }
   io::ReadOptions read_options;
   read_options.duplicates = o.duplicates;
-  // Dataset files print quaternions with 4-6 decimals (TUM, EuRoC): accept their rounding.
-  read_options.quaternion_norm_tolerance = io::kRoundedQuaternionTolerance;
+  read_options.non_finite = o.files.non_finite;
 
   FitOptions options;
   options.model = o.model;
@@ -126,9 +133,9 @@ void run_fit(const FitCommandOptions& o) {
       read_poses(o.poses_path, pose_format(o.pose_format), o.csv, read_options, pose_report);
   std::vector<ImuSample> all_imu;
   if (o.imu_path) {
-    all_imu = read_imu(*o.imu_path, read_options, imu_report);
+    all_imu = read_imu(*o.imu_path, o.files, read_options, imu_report);
     ImuFitOptions imu;
-    imu.noise = io::read_imu_noise(*o.imu_noise_path);
+    imu.noise = read_imu_noise(o.files);
     for (int i = 0; i < 2; ++i) {
       if (!std::isfinite(o.imu_noise_scale[i]) || !(o.imu_noise_scale[i] > 0.0)) {
         throw InvalidArgument("--imu-noise-scale " + shortest(o.imu_noise_scale[0]) + "," +
@@ -199,9 +206,12 @@ void run_fit(const FitCommandOptions& o) {
                   {"poses_read", all_poses.size()},
                   {"poses_used", input.poses.size()},
                   {"pose_duplicates_skipped", pose_report.skipped_duplicate_lines.size()},
+                  {"pose_non_finite_skipped", pose_report.skipped_non_finite_lines.size()},
                   {"max_quaternion_norm_error", pose_report.max_quaternion_norm_error},
                   {"imu", o.imu_path ? nlohmann::ordered_json(*o.imu_path) : nlohmann::ordered_json(nullptr)},
                   {"imu_read", all_imu.size()},
+                  {"imu_duplicates_skipped", imu_report.skipped_duplicate_lines.size()},
+                  {"imu_non_finite_skipped", imu_report.skipped_non_finite_lines.size()},
                   {"imu_in_window", input.imu.size()},
                   {"window_begin_ns", first},
                   {"window_end_ns", last}};
@@ -219,10 +229,10 @@ void run_fit(const FitCommandOptions& o) {
   if (!pose_report.skipped_duplicate_lines.empty()) {
     text << ", " << pose_report.skipped_duplicate_lines.size() << " duplicate time stamps skipped";
   }
-  text << "\n";
+  text << skipped_rows(pose_report) << "\n";
   if (o.imu_path) {
     text << "imu: " << *o.imu_path << ", " << all_imu.size() << " read, " << input.imu.size()
-         << " in the window; noise " << *o.imu_noise_path << "\n";
+         << " in the window" << skipped_rows(imu_report) << "; noise " << imu_noise_source(o.files) << "\n";
   }
   text << "model: " << to_name(o.model) << ", order " << o.order << ", knot spacing " << options.knot_spacing_ns
        << " ns, " << to_name(o.jacobians) << " Jacobians";
@@ -243,8 +253,9 @@ void add_fit_command(CLI::App& app) {
       "fit", "Fit a continuous-time trajectory (spline JSON) to poses and, optionally, IMU measurements");
   fit->add_option("--poses", o->poses_path, "pose measurements (body in world)")->required();
   fit->add_option("--pose-format", o->pose_format,
-                  "tum: 'timestamp tx ty tz qx qy qz qw', seconds; euroc: state_groundtruth_estimate0/data.csv (ns, "
-                  "quaternion w first); csv: named columns (--csv-columns, --csv-time-column)")
+                  "tum: 'timestamp tx ty tz qx qy qz qw', seconds; euroc: mocap0/data.csv (8 columns) or "
+                  "state_groundtruth_estimate0/data.csv (17), told apart by the header (ns, quaternion w first); "
+                  "csv: named columns with units (--csv-columns, --csv-time-column)")
       ->check(CLI::IsMember({"tum", "euroc", "csv"}))
       ->capture_default_str();
   fit->add_option("--csv-time-column", o->csv.time, "csv: the time column")->capture_default_str();
@@ -253,17 +264,16 @@ void add_fit_command(CLI::App& app) {
          [o](const std::string& unit) {
            o->csv.time_unit = unit == "s" ? io::TimeUnit::kSeconds : io::TimeUnit::kNanoseconds;
          },
-         "csv: unit of the time column")
+         "csv: unit of the time column when its header has no [ns] or [s]")
       ->check(CLI::IsMember({"ns", "s"}))
       ->default_str("ns");
-  fit->add_option("--csv-columns", o->csv.values, "csv: the 7 columns tx,ty,tz,qx,qy,qz,qw (eval's names)")
+  fit->add_option("--csv-columns", o->csv.values,
+                  "csv: the 7 columns tx,ty,tz,qx,qy,qz,qw (eval's names), in any file order; position [m] or [mm] "
+                  "from the header (none: m)")
       ->delimiter(',')
       ->capture_default_str();
-  CLI::Option* imu = fit->add_option("--imu", o->imu_path, "IMU measurements, EuRoC imu0/data.csv");
-  CLI::Option* noise = fit->add_option("--imu-noise", o->imu_noise_path,
-                                       "IMU noise model, EuRoC/Kalibr sensor.yaml (densities, random walks, "
-                                       "rate_hz; T_BS's rotation gives the IMU-to-body rotation)");
-  imu->needs(noise);
+  fit->add_option("--imu", o->imu_path, "IMU measurements (--imu-format)");
+  add_measurement_file_options(fit, o->files);
   fit->add_option("--imu-noise-scale", o->imu_noise_scale,
                   "GYRO,ACCEL: multiply the white-noise densities of --imu-noise by these factors (e.g. for the "
                   "vibration of a flying platform, which sensor.yaml's static values leave out); random walks "
@@ -346,7 +356,8 @@ void add_fit_command(CLI::App& app) {
   fit->add_flag("--quiet", o->quiet, "no progress lines and no text report (errors are still printed)");
   fit->footer(
       "The spline covers the poses in the window; IMU samples outside it are left out and counted\n"
-      "('dropped ... imu'). Quaternions in the files may deviate from unit norm by up to 1e-3 (dataset\n"
+      "('dropped ... imu'). Quaternions in the files may deviate from unit norm by up to " +
+      shortest(io::kRoundedQuaternionTolerance) + " (dataset\n"
       "rounding); they are normalised. A progress line per solver iteration goes to stderr when it is a\n"
       "terminal (not with --quiet). Report lines: 'rms SENSOR [unit]: x y z' are unweighted residual RMS\n"
       "per axis; biases are in the IMU frame, gravity in the world frame.");

@@ -9,6 +9,7 @@
 
 #include "liespline/core/errors.hpp"
 #include "liespline/io/io_errors.hpp"
+#include "liespline/io/text_parsing.hpp"
 
 namespace liespline::cli {
 namespace {
@@ -17,11 +18,6 @@ std::string_view trimmed(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");
   if (first == std::string_view::npos) return {};
   return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
-}
-
-std::string quoted(std::string_view s) {
-  constexpr std::size_t kShown = 40;
-  return "'" + std::string(s.substr(0, kShown)) + (s.size() > kShown ? "...'" : "'");
 }
 
 std::string interval(TimeNs t_min_ns, TimeNs t_max_ns) {
@@ -39,24 +35,24 @@ std::string number(double x) {
 }  // namespace
 
 SampleTimes read_times_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::FileError("cannot open times file '" + path + "'");
+  std::ifstream in = io::open_text_file(path, "times file");
   SampleTimes samples;
   samples.source = path;
   std::string line;
   for (std::size_t line_number = 1; std::getline(in, line); ++line_number) {
     const std::string where = path + ":" + std::to_string(line_number) + ": ";
-    const std::string_view text = trimmed(line);
+    // The same byte-order-mark rule as every reader of liespline::io.
+    const std::string_view text = trimmed(line_number == 1 ? io::without_byte_order_mark(line) : line);
     if (text.empty()) throw io::FormatError(where + "blank line; expected one int64 timestamp in ns per line");
     TimeNs t = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), t);
     if (error == std::errc::result_out_of_range) {
-      throw io::FormatError(where + quoted(text) + " does not fit in int64 ns [" +
+      throw io::FormatError(where + io::quoted_excerpt(text) + " does not fit in int64 ns [" +
                             std::to_string(std::numeric_limits<TimeNs>::min()) + ", " +
                             std::to_string(std::numeric_limits<TimeNs>::max()) + "]");
     }
     if (error != std::errc() || end != text.data() + text.size()) {
-      throw io::FormatError(where + quoted(text) + " is not an integer timestamp in ns");
+      throw io::FormatError(where + io::quoted_excerpt(text) + " is not an integer timestamp in ns");
     }
     if (!samples.times.empty() && t <= samples.times.back()) {
       throw io::FormatError(where + std::to_string(t) + " ns is not after " + std::to_string(samples.times.back()) +

@@ -6,6 +6,15 @@
 //
 //   t_ns,tx,ty,tz,qx,qy,qz,qw
 //   1403715273262142976,0.878612,2.142470,0.947262,0.060514,-0.828459,-0.058956,-0.553641
+//
+// The columns may be in any order in the file (they are found by name). A header field may carry
+// its unit in brackets, which the reader applies:
+//   time      [ns] or [s]  (overrides PoseCsvColumns::time_unit; no bracket: time_unit)
+//   position  [m] or [mm]  (no bracket: m)
+//   quaternion []          (no bracket: unitless)
+// Any other unit is an error at the header naming the accepted ones, e.g.
+//
+//   time [s],qw,qx,qy,qz,x [mm],y [mm],z [mm]      (--csv-time-column time --csv-columns x,y,z,qx,qy,qz,qw)
 
 #include <filesystem>
 #include <istream>

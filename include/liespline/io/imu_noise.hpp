@@ -2,20 +2,17 @@
 // The IMU noise model of a EuRoC / Kalibr sensor.yaml (continuous-time densities, as Kalibr and
 // EuRoC define them) and the sensor's extrinsics T_BS.
 //
-// No YAML library is used: the reader parses the subset these files use and rejects the rest
-// with a clear message — an optional first line "%YAML:1.0" (OpenCV/Kimera) or "%YAML 1.x", an
-// optional "---", '#' comments (whole-line or after a value), top-level "key: value" scalars
-// (plain or quoted), and one level of nested "key: value" lines under a key such as
+// Read with yaml-cpp. Accepted: EuRoC's sensor.yaml (an OpenCV "%YAML:1.0" first line, which is
+// not a YAML directive, is skipped; T_BS as "rows: 4, cols: 4, data: [16 values]", an OpenCV tag
+// "!!opencv-matrix" allowed) and Kalibr's imu.yaml (update_rate, no T_BS). Keys:
 //
-//   T_BS:                      (an OpenCV tag "!!opencv-matrix" after the colon is accepted)
-//     cols: 4
-//     rows: 4
-//     data: [1.0, 0.0, 0.0, 0.0,      <- a flow list may span lines
-//            ...]
+//   gyroscope_noise_density, gyroscope_random_walk, accelerometer_noise_density,
+//   accelerometer_random_walk   (all required, finite, > 0; Kalibr's and EuRoC's units)
+//   rate_hz (EuRoC) or update_rate (Kalibr)   (required, > 0)
+//   T_BS   (optional, sensor to body)
 //
-// Unsupported (an error naming line and column): tabs in indentation, block lists ("- x"),
-// flow maps ("{...}"), anchors/aliases, block scalars ("|", ">"), deeper nesting, more than one
-// document. Unknown keys (sensor_type, comment, rostopic, ...) are ignored.
+// Unknown keys (sensor_type, comment, rostopic, ...) are ignored; a key repeated in any mapping is
+// an error at its second occurrence (YAML would silently keep one of them).
 
 #include <filesystem>
 #include <istream>
@@ -32,8 +29,8 @@ namespace liespline::io {
 // The noise struct is a core type, shared with the residual weights and the fitter.
 using liespline::ImuNoise;
 
-/// Throws TextFormatError (source:line:column, the text, what was expected) for YAML outside the
-/// subset above, duplicate keys, a missing noise key or rate, a value that is not a finite
+/// Throws TextFormatError (source:line:column, the text, what was expected) for invalid YAML,
+/// duplicate keys, a missing noise key or rate, a value that is not a finite
 /// positive number, or a T_BS that is not 4×4 with 16 finite values, bottom row (0, 0, 0, 1) and
 /// an orthonormal rotation block (1e-6). FileError if the file cannot be read.
 ImuNoise read_imu_noise(std::istream& in, const std::string& source);

@@ -8,6 +8,8 @@
 // at Unix-epoch magnitudes). format_time writes them back exactly.
 
 #include <cstddef>
+#include <filesystem>
+#include <fstream>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -46,8 +48,20 @@ std::string format_time(TimeNs t_ns, TimeUnit unit);
 /// 17 significant digits, shortest notation (%.17g): reads back to the same double.
 std::string format_double(double value);
 
-/// "'text'" shortened to 40 characters, for error messages.
+/// "'text'" shortened to 40 characters, for error messages. Control characters, NUL and bytes
+/// outside ASCII are shown escaped (\x00, \xff, \t), so binary input never reaches a terminal raw,
+/// a NUL cannot cut a message off and every message is valid UTF-8 (Python can decode it).
 std::string quoted_excerpt(std::string_view text);
+/// The same escaping without the quotes or the shortening (e.g. for header names).
+std::string escaped_text(std::string_view text);
+
+/// The text without a leading UTF-8 byte order mark (spreadsheet exports write one). Every reader
+/// (TUM, EuRoC, CSV, sensor.yaml, spline JSON, the CLI's times files) drops it the same way.
+std::string_view without_byte_order_mark(std::string_view text);
+
+/// Opens a file for reading; FileError ("cannot open KIND 'path': ...") if it cannot be opened or
+/// is a directory (an ifstream opens a directory and then reads nothing: "no data rows").
+std::ifstream open_text_file(const std::filesystem::path& path, std::string_view kind = {});
 
 /// One field of a line: its text without surrounding spaces/tabs and its 1-based column.
 struct TextField {
