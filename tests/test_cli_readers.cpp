@@ -102,6 +102,27 @@ TEST_F(CliReaders, ImuCsvWithUnitsAndNoiseFromOptionsOrKalibrYaml) {
   EXPECT_FALSE(fs::exists(dir_ / "rpm.json"));
 }
 
+// BROAD: poses and IMU from one named-column CSV with units, across its mocap dropout (118 NaN
+// rows from line 9894, see test_readers_data), with the noise from the command line.
+TEST_F(CliReaders, SharedBroadRecordingFitsFromTheCommandLine) {
+  const fs::path data = shared_data_dir();
+  if (data.empty()) GTEST_SKIP() << "LIESPLINE_SHARED_DIR/data is absent; the BROAD test needs it";
+  const std::string csv = quoted(data / "broad/21_undisturbed_fast_combined_30-100s.csv");
+  const ToolRun r = run("fit --quiet --pose-format csv --poses " + csv +
+                        " --csv-time-column t --csv-columns opt_px,opt_py,opt_pz,opt_qx,opt_qy,opt_qz,opt_qw"
+                        " --imu " + csv + " --imu-format csv --imu-csv-time-column t"
+                        " --imu-csv-columns gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z --gyroscope-noise-density 2e-3"
+                        " --gyroscope-random-walk 1e-5 --accelerometer-noise-density 2e-2"
+                        " --accelerometer-random-walk 1e-4 --imu-rate 286 --non-finite skip --smoothness acceleration"
+                        " --from 30 --duration 10 --report-json " + quoted(dir_ / "r.json") + out());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto input = nlohmann::json::parse(read_text(dir_ / "r.json"))["input"];
+  EXPECT_EQ(input["pose_non_finite_skipped"], 118);
+  EXPECT_EQ(input["imu_non_finite_skipped"], 0);  // the IMU columns have no NaN
+  EXPECT_EQ(input["imu_read"].get<int>(), input["poses_read"].get<int>() + 118);
+  EXPECT_GT(input["imu_in_window"].get<int>(), 2000);
+}
+
 TEST_F(CliReaders, HelpStatesTheOneQuaternionTolerance) {
   const ToolRun help = run("fit --help");
   ASSERT_EQ(help.status, 0);
