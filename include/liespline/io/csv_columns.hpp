@@ -7,7 +7,9 @@
 //   29.9985,0.004260,0.003196,...
 //
 // A requested name matches a header field either exactly ("gyr_x [rad s^-1]") or without its
-// bracketed unit ("gyr_x"). Times are parsed exactly (TimeUnit::kSeconds: up to 9 decimals).
+// bracketed unit ("gyr_x"). Times are parsed exactly (TimeUnit::kSeconds: up to 9 decimals); a
+// bracketed unit of the time column, [ns] or [s], overrides CsvColumnSelection::time_unit (any
+// other is an error). Value units are not interpreted here (csv_poses.hpp and csv_imu.hpp do).
 
 #include <cstddef>
 #include <filesystem>
