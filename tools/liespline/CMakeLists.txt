@@ -19,6 +19,9 @@ add_executable(liespline
   simulation_scenario.cpp
   plot_script.cpp
   output_file.cpp
+  output_paths.cpp
+  output_set.cpp
+  temporary_files.cpp
   sample_times.cpp)
 target_link_libraries(liespline PRIVATE liespline::fit liespline::io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(liespline PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}"

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -27,6 +26,8 @@
 #include "liespline/io/text_parsing.hpp"
 #include "liespline/optimisation/fit_choice_names.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
+#include "output_paths.hpp"
+#include "output_set.hpp"
 #include "plot_script.hpp"
 #include "sample_csv.hpp"
 #include "simulation_scenario.hpp"
@@ -107,10 +108,17 @@ nlohmann::ordered_json json_vector(const Eigen::Vector3d& v) { return {v.x(), v.
 
 // ---- figures: CSV tables for tools/plots/liespline_plots.py ----
 
-void write_table(const std::filesystem::path& path, const std::string& header,
-                 const std::vector<std::vector<double>>& rows) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw io::FileError("cannot create '" + path.string() + "'");
+// The files --plot DIR holds: the tables written here, then the script's figures.
+constexpr const char* kPlotFiles[] = {"demo_imu.csv",  "demo_poses.csv", "demo_sigmas.csv", "gyroscope.png",
+                                      "accelerometer.png", "position.png", "residuals.png"};
+
+std::vector<OutputPath> plot_output_paths(const std::filesystem::path& dir) {
+  std::vector<OutputPath> outputs = {{"--plot", dir, OutputPath::Kind::kDirectory}};
+  for (const char* name : kPlotFiles) outputs.push_back({"--plot", dir / name, OutputPath::Kind::kFileInNewDirectories});
+  return outputs;
+}
+
+void write_table(std::ostream& out, const std::string& header, const std::vector<std::vector<double>>& rows) {
   out << header << "\n";
   std::string line;
   for (const auto& row : rows) {
@@ -121,7 +129,6 @@ void write_table(const std::filesystem::path& path, const std::string& header,
     }
     out << line << "\n";
   }
-  if (!out.flush()) throw io::FileError("cannot write '" + path.string() + "'");
 }
 
 void write_plot_data(const std::filesystem::path& dir, const Scenario& scenario, const FittedSpline& fitted,
@@ -129,6 +136,7 @@ void write_plot_data(const std::filesystem::path& dir, const Scenario& scenario,
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw io::FileError("cannot create directory '" + dir.string() + "': " + error.message());
+  OutputSet tables;
   const TimeNs t0 = truth.t_min_ns();
   const auto since = [&](TimeNs t) { return ns_to_seconds(t - t0); };
   const Eigen::Vector3d bg = report.gyroscope_bias.value_or(Eigen::Vector3d::Zero());
@@ -143,7 +151,7 @@ void write_plot_data(const std::filesystem::path& dir, const Scenario& scenario,
     imu_rows.push_back({since(m.t_ns), m.gyro.x(), m.gyro.y(), m.gyro.z(), gyro.x(), gyro.y(), gyro.z(), m.accel.x(),
                         m.accel.y(), m.accel.z(), accel.x(), accel.y(), accel.z()});
   }
-  write_table(dir / "demo_imu.csv",
+  write_table(tables.add(dir / "demo_imu.csv"),
               "t_s,gyro_x,gyro_y,gyro_z,fit_gyro_x,fit_gyro_y,fit_gyro_z,accel_x,accel_y,accel_z,fit_accel_x,"
               "fit_accel_y,fit_accel_z",
               imu_rows);
@@ -158,14 +166,15 @@ void write_plot_data(const std::filesystem::path& dir, const Scenario& scenario,
                          f.position.y(), f.position.z(), p.x(), p.y(), p.z(), residual.x(), residual.y(),
                          residual.z(), error});
   }
-  write_table(dir / "demo_poses.csv",
+  write_table(tables.add(dir / "demo_poses.csv"),
               "t_s,meas_x,meas_y,meas_z,fit_x,fit_y,fit_z,true_x,true_y,true_z,rot_res_x,rot_res_y,rot_res_z,rot_err",
               pose_rows);
   const double sqrt_rate = std::sqrt(scenario.imu_noise.rate_hz);
-  write_table(dir / "demo_sigmas.csv", "gyro,accel,position,rotation",
+  write_table(tables.add(dir / "demo_sigmas.csv"), "gyro,accel,position,rotation",
               {{scenario.imu_noise.gyroscope_noise_density * sqrt_rate,
                 scenario.imu_noise.accelerometer_noise_density * sqrt_rate, pose_noise.position_sigma_m,
                 pose_noise.rotation_sigma_rad}});
+  tables.commit();
 }
 
 // ---- the demo ----
@@ -177,6 +186,7 @@ void run_demo(const DemoOptions& o) {
     if (terminal) std::fprintf(stderr, "[%5.1f s] %s\n", seconds_since(start), what.c_str());
   };
 
+  if (o.plot_dir) check_output_paths(plot_output_paths(*o.plot_dir));
   for (const auto& [sigma, name] : {std::pair{o.position_sigma_m, "--position-sigma"},
                                     std::pair{o.rotation_sigma_rad, "--rotation-sigma"}}) {
     if (!std::isfinite(sigma) || !(sigma > 0.0)) {

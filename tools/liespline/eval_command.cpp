@@ -13,6 +13,7 @@
 #include "loaded_spline.hpp"
 #include "number_checks.hpp"
 #include "output_file.hpp"
+#include "output_paths.hpp"
 #include "sample_times.hpp"
 #include "subcommands.hpp"
 #include "usage_error.hpp"
@@ -62,6 +63,7 @@ void run_eval(const EvalOptions& options) {
   if (options.format == "tum" && options.frame) {
     throw_usage_error("--frame selects CSV columns; it cannot be combined with --format tum (poses only)");
   }
+  if (options.out_path) check_output_paths({{"--out", *options.out_path}});
   const std::unique_ptr<const LoadedSpline> spline = load_spline(io::read_spline_description(options.spline_path));
   const SplineShape& shape = spline->shape();
   // Every input check happens before the first byte is written.
@@ -128,8 +130,7 @@ void add_eval_command(CLI::App& app) {
                    "with its time derivatives); without it, the spline's own derivatives")
       ->check(CLI::IsMember({"body", "world"}));
   eval->add_option("--out", options->out_path,
-                   "write to FILE (replaced atomically: a failed run leaves no partial file) instead of "
-                   "standard output");
+                   std::string("write to FILE instead of standard output (") + kOutputFileHelp + ")");
   eval->footer(footer());
   eval->callback([options] { run_eval(*options); });
 }

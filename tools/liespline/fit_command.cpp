@@ -23,7 +23,8 @@
 #include "choice_option.hpp"
 #include "measurement_files.hpp"
 #include "number_checks.hpp"
-#include "output_file.hpp"
+#include "output_paths.hpp"
+#include "output_set.hpp"
 #include "subcommands.hpp"
 #include "usage_error.hpp"
 #include "vector_option.hpp"
@@ -85,6 +86,17 @@ std::filesystem::path beside(const std::string& out, const std::string& suffix) 
   return path.parent_path() / (stem + suffix);
 }
 
+// Every file the fit will write; the bias splines only with --bias-model random-walk-spline.
+std::vector<OutputPath> output_paths(const FitCommandOptions& o) {
+  std::vector<OutputPath> outputs = {{"--out", o.out_path}};
+  if (o.imu_path && o.bias_model == BiasModel::kRandomWalkSpline) {
+    outputs.push_back({"--out", beside(o.out_path, "_gyroscope_bias.json")});
+    if (o.model != TrajectoryModel::kSO3) outputs.push_back({"--out", beside(o.out_path, "_accelerometer_bias.json")});
+  }
+  if (o.report_json_path) outputs.push_back({"--report-json", *o.report_json_path});
+  return outputs;
+}
+
 void run_fit(const FitCommandOptions& o) {
   if (o.imu_noise_path && !o.imu_path) throw_usage_error("--imu-noise needs --imu");
   if (o.jacobians == JacobianMode::kAutodiff && !is_autodiff_fit_order(o.order)) {
@@ -94,6 +106,7 @@ void run_fit(const FitCommandOptions& o) {
   if (o.pose_format != "csv" && !(o.csv == io::PoseCsvColumns{})) {
     throw_usage_error("--csv-time-column, --csv-time-unit and --csv-columns apply to --pose-format csv only");
   }
+  check_output_paths(output_paths(o));  // before the files are read and the fit runs
   io::ReadOptions read_options;
   read_options.duplicates = o.duplicates;
   // Dataset files print quaternions with 4-6 decimals (TUM, EuRoC): accept their rounding.
@@ -181,15 +194,17 @@ void run_fit(const FitCommandOptions& o) {
   const FitResult result = fit_trajectory(input, options);
   // A fit far from its noise model is still written (exit 0), but never silently, not even with --quiet.
   for (const FitWarning& w : result.report.warnings) std::fprintf(stderr, "liespline fit: warning: %s\n", w.message.c_str());
-  io::write_spline_description(result.spline, o.out_path);
+  // The spline, the bias splines and the JSON report are written together or not at all.
+  OutputSet outputs;
+  outputs.add(o.out_path) << io::format_spline_description(result.spline);
   std::vector<std::filesystem::path> bias_files;
   if (result.gyroscope_bias_spline) {
     bias_files.push_back(beside(o.out_path, "_gyroscope_bias.json"));
-    io::write_spline_description(*result.gyroscope_bias_spline, bias_files.back());
+    outputs.add(bias_files.back()) << io::format_spline_description(*result.gyroscope_bias_spline);
   }
   if (result.accelerometer_bias_spline) {
     bias_files.push_back(beside(o.out_path, "_accelerometer_bias.json"));
-    io::write_spline_description(*result.accelerometer_bias_spline, bias_files.back());
+    outputs.add(bias_files.back()) << io::format_spline_description(*result.accelerometer_bias_spline);
   }
 
   if (o.report_json_path) {
@@ -207,10 +222,9 @@ void run_fit(const FitCommandOptions& o) {
                   {"window_end_ns", last}};
     j["output"] = o.out_path;
     j["fit"] = nlohmann::ordered_json::parse(report_to_json(result.report));
-    OutputFile report(std::filesystem::path(*o.report_json_path));
-    report.stream() << j.dump(2) << "\n";
-    report.commit();
+    outputs.add(*o.report_json_path) << j.dump(2) << "\n";
   }
+  outputs.commit();
   if (o.quiet) return;
   std::ostringstream text;
   text << "poses: " << o.poses_path << " (" << o.pose_format << "), " << all_poses.size() << " read, "
@@ -272,8 +286,10 @@ void add_fit_command(CLI::App& app) {
       ->delimiter(',')
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_option("--out", o->out_path, "the fitted spline (liespline-spline/1 JSON), written atomically")->required();
-  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE");
+  fit->add_option("--out", o->out_path,
+                  std::string("the fitted spline (liespline-spline/1 JSON); ") + kOutputFileHelp)
+      ->required();
+  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE (like --out)");
   add_choice_option(fit, o->model,
                     "split: R3xSO3 (position and rotation splines on shared knots); se3: joint SE3 spline; so3: "
                     "orientation only (pose rotations, gyroscope)");

@@ -8,8 +8,10 @@
 
 #include "liespline/core/errors.hpp"
 #include "subcommands.hpp"
+#include "temporary_files.hpp"
 
 int main(int argc, char** argv) {
+  liespline::cli::remove_temporary_files_on_signals();
   CLI::App app{"liespline: cumulative B-splines on Lie groups (SO3, SE3, R3xSO3, Rn)", "liespline"};
   app.set_version_flag("--version", std::string("liespline ") + LIESPLINE_VERSION);
   app.require_subcommand(1);

@@ -39,6 +39,7 @@ struct SimulateOptions {
 };
 
 void run_simulate(const SimulateOptions& options) {
+  check_output_paths(scenario_output_paths("--out-dir", options.out_dir));
   ScenarioSettings settings;
   settings.spline_path = options.spline_path;
   settings.reference.motion =
@@ -98,7 +99,11 @@ void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* sim = app.add_subcommand(
       "simulate", "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion");
-  sim->add_option("--out-dir", options->out_dir, "directory to write the files to (created if needed)")->required();
+  sim->add_option("--out-dir", options->out_dir,
+                  "directory to write the files to (created if needed); all of the files are written or none, "
+                  "each like eval --out")
+      ->type_name("DIR")
+      ->required();
   CLI::Option* spline = sim->add_option("--spline", options->spline_path,
                                         "ground truth from a spline file (SE3 or R3xSO3); simulates its whole interval");
   CLI::Option* trajectory =

@@ -10,6 +10,7 @@
 #include "liespline/io/spline_io.hpp"
 #include "liespline/io/tum.hpp"
 #include "loaded_spline.hpp"
+#include "output_set.hpp"
 
 namespace liespline::cli {
 namespace {
@@ -83,6 +84,15 @@ ScenarioFiles scenario_files(const std::filesystem::path& directory) {
           directory / "state_groundtruth_estimate0" / "data.csv", directory / "ground_truth.json"};
 }
 
+std::vector<OutputPath> scenario_output_paths(const std::string& option, const std::filesystem::path& directory) {
+  const ScenarioFiles files = scenario_files(directory);
+  std::vector<OutputPath> outputs = {{option, directory, OutputPath::Kind::kDirectory}};
+  for (const auto& file : {files.imu, files.imu_noise, files.poses, files.ground_truth, files.spline}) {
+    outputs.push_back({option, file, OutputPath::Kind::kFileInNewDirectories});
+  }
+  return outputs;
+}
+
 ScenarioFiles write_scenario(const Scenario& scenario, const std::filesystem::path& directory) {
   const ScenarioFiles files = scenario_files(directory);
   for (const auto& dir : {directory, files.imu.parent_path(), files.ground_truth.parent_path()}) {
@@ -90,11 +100,13 @@ ScenarioFiles write_scenario(const Scenario& scenario, const std::filesystem::pa
     std::filesystem::create_directories(dir, error);
     if (error) throw io::FileError("cannot create directory '" + dir.string() + "': " + error.message());
   }
-  io::write_euroc_imu(files.imu, scenario.imu.measurements);
-  io::write_imu_noise(files.imu_noise, scenario.imu_noise);
-  io::write_tum_trajectory(files.poses, scenario.poses);
-  io::write_euroc_ground_truth(files.ground_truth, scenario.imu_truth);
-  io::write_spline_description(scenario.truth, files.spline);
+  OutputSet outputs;  // all five files or none
+  io::write_euroc_imu(outputs.add(files.imu), scenario.imu.measurements);
+  io::write_imu_noise(outputs.add(files.imu_noise), scenario.imu_noise);
+  io::write_tum_trajectory(outputs.add(files.poses), scenario.poses);
+  io::write_euroc_ground_truth(outputs.add(files.ground_truth), scenario.imu_truth);
+  outputs.add(files.spline) << io::format_spline_description(scenario.truth);
+  outputs.commit();
   return files;
 }
 

@@ -17,6 +17,7 @@
 #include "liespline/simulation/imu_simulator.hpp"
 #include "liespline/simulation/pose_simulator.hpp"
 #include "liespline/simulation/reference_trajectories.hpp"
+#include "output_paths.hpp"
 
 namespace liespline::cli {
 
@@ -59,6 +60,9 @@ struct ScenarioFiles {
   std::filesystem::path spline;        ///< ground_truth.json                        the truth spline
 };
 ScenarioFiles scenario_files(const std::filesystem::path& directory);
+/// The directory and its files, for check_output_paths before the simulation runs.
+std::vector<OutputPath> scenario_output_paths(const std::string& option, const std::filesystem::path& directory);
+/// Writes all of the files or none (OutputSet).
 ScenarioFiles write_scenario(const Scenario& scenario, const std::filesystem::path& directory);
 
 }  // namespace liespline::cli
