@@ -254,7 +254,7 @@ TEST_F(Simulate, BadInputsAndOptions) {
   expect_error("--duration 0", 2, "--duration: 0 is invalid");
   expect_error("--truth-knot-spacing -0.1", 2, "--truth-knot-spacing: -0.1 is invalid");
   expect_error("--seed -1", 2, "--seed: -1 is invalid");
-  expect_error("--gravity 0,0,nan", 1, "--gravity 0,0,nan is invalid");
+  expect_error("--gravity 0,0,nan", 2, "--gravity: nan is invalid; it must be finite");
   expect_error("--spline " + quoted(examples("so3_handheld.json")), 1,
                "simulating an IMU needs a pose spline (group SE3 or R3xSO3); this one is SO3");
   expect_error("--spline " + quoted(dir_ / "none.json"), 1, "cannot open spline file");

@@ -374,20 +374,20 @@ void add_demo_command(CLI::App& app) {
       ->check(CLI::IsMember({"handheld", "drone"}))
       ->capture_default_str();
   demo->add_option("--duration", o->duration_s, "length of the simulated run [s]")
-      ->check(positive_number())
+      ->check(positive_number(simulation::kMaxReferenceDurationS))
       ->capture_default_str();
   demo->add_option("--seed", o->seed, "seed of the motion and of every noise stream")
       ->check(integer_in(0, std::numeric_limits<long long>::max()))
       ->capture_default_str();
   demo->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing of the fitted spline [s]")
-      ->check(positive_number())
+      ->check(seconds_duration())
       ->capture_default_str();
   demo->add_option("--truth-knot-spacing", o->truth_knot_spacing_s,
                    "knot spacing of the ground-truth spline [s] (default: --knot-spacing, so the truth lies in the "
                    "fitted model and the errors measure the noise alone)")
-      ->check(positive_number());
+      ->check(seconds_duration());
   demo->add_option("--pose-rate", o->pose_rate_hz, "motion-capture rate [Hz]")
-      ->check(positive_number())
+      ->check(positive_number(simulation::kMaxSampleRateHz))
       ->capture_default_str();
   demo->add_option("--position-sigma", o->position_sigma_m, "motion-capture position noise per axis [m]")
       ->check(positive_number())
@@ -400,7 +400,8 @@ void add_demo_command(CLI::App& app) {
       ->capture_default_str();
   demo->add_option("--plot", o->plot_dir,
                    "write PNG figures (gyroscope, accelerometer, position, residuals) and their CSV data to DIR, "
-                   "drawn by /usr/bin/python3 with matplotlib");
+                   "drawn by /usr/bin/python3 with matplotlib (created if needed)")
+      ->type_name("DIR");
   demo->add_flag("--json", o->json, "print the report as JSON");
   demo->footer(
       "The IMU is the EuRoC ADIS16448 model (white noise and bias random walk from its sensor.yaml, 200 Hz,\n"

@@ -130,7 +130,8 @@ void add_eval_command(CLI::App& app) {
                    "with its time derivatives); without it, the spline's own derivatives")
       ->check(CLI::IsMember({"body", "world"}));
   eval->add_option("--out", options->out_path,
-                   std::string("write to FILE instead of standard output (") + kOutputFileHelp + ")");
+                   std::string("write to FILE instead of standard output (") + kOutputFileHelp + ")")
+      ->type_name("FILE");
   eval->footer(footer());
   eval->callback([options] { run_eval(*options); });
 }

@@ -21,6 +21,7 @@
 #include "liespline/optimisation/fit_choice_names.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
 #include "choice_option.hpp"
+#include "help_format.hpp"
 #include "measurement_files.hpp"
 #include "number_checks.hpp"
 #include "output_paths.hpp"
@@ -156,7 +157,7 @@ void run_fit(const FitCommandOptions& o) {
     if (!o.estimate_biases) imu.initial_gyroscope_bias = imu.initial_accelerometer_bias = Eigen::Vector3d::Zero();
     imu.bias_model = o.bias_model;
     imu.bias_knot_spacing_ns = seconds_option_to_ns(o.bias_knot_spacing_s, "--bias-knot-spacing");
-    imu.gravity = vector3_option(o.gravity, "--gravity");
+    imu.gravity = vector3_option(o.gravity);
     imu.estimate_gravity = o.estimate_gravity && imu.use_accelerometer;
     imu.estimate_time_offset = o.estimate_time_offset;
     imu.max_time_offset_s = o.max_time_offset_s;
@@ -288,8 +289,10 @@ void add_fit_command(CLI::App& app) {
       ->capture_default_str();
   fit->add_option("--out", o->out_path,
                   std::string("the fitted spline (liespline-spline/1 JSON); ") + kOutputFileHelp)
+      ->type_name("FILE")
       ->required();
-  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE (like --out)");
+  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE (like --out)")
+      ->type_name("FILE");
   add_choice_option(fit, o->model,
                     "split: R3xSO3 (position and rotation splines on shared knots); se3: joint SE3 spline; so3: "
                     "orientation only (pose rotations, gyroscope)");
@@ -308,12 +311,11 @@ void add_fit_command(CLI::App& app) {
   fit->add_option("--rotation-sigma", o->rotation_sigma_rad, "pose rotation noise per axis [rad]")
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_flag("--estimate-biases,!--no-estimate-biases", o->estimate_biases,
-                "estimate the gyroscope and accelerometer biases (default on; off: held at zero)");
-  fit->add_flag("--estimate-gravity,!--no-estimate-gravity", o->estimate_gravity,
-                "estimate the gravity direction, |g| fixed (default on)");
-  fit->add_flag("--estimate-time-offset", o->estimate_time_offset,
-                "estimate the IMU clock offset (trajectory time = IMU stamp + offset)");
+  add_switch(fit, "--estimate-biases", o->estimate_biases,
+             "estimate the gyroscope and accelerometer biases (off: held at zero)");
+  add_switch(fit, "--estimate-gravity", o->estimate_gravity, "estimate the gravity direction, |g| fixed");
+  add_switch(fit, "--estimate-time-offset", o->estimate_time_offset,
+             "estimate the IMU clock offset (trajectory time = IMU stamp + offset)");
   fit->add_option("--max-time-offset", o->max_time_offset_s, "bound on |offset| [s]")
       ->check(positive_number())
       ->capture_default_str();
@@ -322,7 +324,7 @@ void add_fit_command(CLI::App& app) {
                     "constant, or random-walk-spline: a linear bias spline with a random-walk prior (knots every "
                     "--bias-knot-spacing s; written to OUT_gyroscope_bias.json and OUT_accelerometer_bias.json)");
   fit->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")
-      ->check(positive_number())
+      ->check(seconds_duration())
       ->capture_default_str();
   fit->add_option("--smoothness", o->smoothness,
                   "prior pulling a derivative to zero: none, acceleration or jerk (keeps gaps well posed)")
@@ -334,9 +336,9 @@ void add_fit_command(CLI::App& app) {
       ->delimiter(',')
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_flag("--estimate-noise", o->estimate_noise,
-                "estimate each sensor's noise level (position, rotation, gyroscope, accelerometer) from its "
-                "residuals, re-fitting until the scales settle; the report gives each sensor's scale");
+  add_switch(fit, "--estimate-noise", o->estimate_noise,
+             "estimate each sensor's noise level (position, rotation, gyroscope, accelerometer) from its "
+             "residuals, re-fitting until the scales settle; the report gives each sensor's scale");
   add_choice_option(fit, o->loss, "robust loss on the measurements");
   fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")
       ->check(positive_number())
@@ -355,10 +357,10 @@ void add_fit_command(CLI::App& app) {
                     "equal consecutive time stamps in a file: error, or keep-first (the later rows are skipped and "
                     "counted)");
   fit->add_option("--from", o->from_s, "use measurements from this many seconds after the first pose")
-      ->check(non_negative_number())
+      ->check(seconds_duration(true))
       ->capture_default_str();
   fit->add_option("--duration", o->duration_s, "use this many seconds of measurements (default: all)")
-      ->check(positive_number());
+      ->check(seconds_duration());
   fit->add_flag("--quiet", o->quiet, "no progress lines and no text report (errors are still printed)");
   fit->footer(
       "The spline covers the poses in the window; IMU samples outside it are left out and counted\n"

@@ -12,6 +12,7 @@
 
 #include "liespline/io/text_parsing.hpp"
 #include "loaded_spline.hpp"
+#include "number_checks.hpp"
 #include "subcommands.hpp"
 
 namespace liespline::cli {
@@ -186,7 +187,7 @@ void add_info_command(CLI::App& app) {
   info->add_option("--samples-per-knot", options->samples_per_knot,
                    "the maxima are searched at S points per knot interval, t_i + j*dt/S (j = 0..S-1, integer ns), "
                    "and at t_max")
-      ->check(CLI::Range(1, 10000))
+      ->check(integer_in(1, 10000))
       ->capture_default_str();
   info->footer(
       "Maxima: |w| body angular speed [rad/s], |dw/dt| angular acceleration [rad/s^2]; for SE3 and R3xSO3 also "

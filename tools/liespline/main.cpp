@@ -1,12 +1,14 @@
 // liespline command-line tool.
 
 #include <exception>
+#include <memory>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "liespline/core/errors.hpp"
+#include "help_format.hpp"
 #include "subcommands.hpp"
 #include "temporary_files.hpp"
 
@@ -15,6 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"liespline: cumulative B-splines on Lie groups (SO3, SE3, R3xSO3, Rn)", "liespline"};
   app.set_version_flag("--version", std::string("liespline ") + LIESPLINE_VERSION);
   app.require_subcommand(1);
+  app.formatter(std::make_shared<liespline::cli::HelpFormatter>());  // inherited by the subcommands
   app.footer("Exit status: 0 success; 1 invalid input or I/O error (message on stderr); 2 command-line usage error.");
   liespline::cli::add_eval_command(app);
   liespline::cli::add_info_command(app);

@@ -49,9 +49,9 @@ void run_simulate(const SimulateOptions& options) {
   settings.reference.t0_ns = options.start_ns;
   if (options.imu_noise_path) settings.imu_noise = io::read_imu_noise(*options.imu_noise_path);
   settings.imu_rate_hz = options.imu_rate_hz.value_or(settings.imu_noise.rate_hz);
-  settings.gravity = vector3_option(options.gravity, "--gravity");
-  settings.initial_gyroscope_bias = vector3_option(options.gyro_bias, "--gyro-bias");
-  settings.initial_accelerometer_bias = vector3_option(options.accel_bias, "--accel-bias");
+  settings.gravity = vector3_option(options.gravity);
+  settings.initial_gyroscope_bias = vector3_option(options.gyro_bias);
+  settings.initial_accelerometer_bias = vector3_option(options.accel_bias);
   settings.poses.rate_hz = options.pose_rate_hz;
   settings.poses.position_sigma_m = options.position_sigma_m;
   settings.poses.rotation_sigma_rad = options.rotation_sigma_rad;
@@ -114,11 +114,11 @@ void add_simulate_command(CLI::App& app) {
           ->capture_default_str();
   CLI::Option* duration = sim->add_option("--duration", options->duration_s,
                                           "built-in motion: length [s], rounded up to whole truth knot intervals")
-                              ->check(positive_number())
+                              ->check(positive_number(simulation::kMaxReferenceDurationS))
                               ->capture_default_str();
   CLI::Option* knots = sim->add_option("--truth-knot-spacing", options->truth_knot_spacing_s,
                                        "built-in motion: knot spacing of the ground-truth spline (order 4) [s]")
-                           ->check(positive_number())
+                           ->check(seconds_duration())
                            ->capture_default_str();
   CLI::Option* start = sim->add_option("--start-ns", options->start_ns,
                                        "built-in motion: start time, int64 ns (default a Unix-epoch time)")
@@ -131,12 +131,12 @@ void add_simulate_command(CLI::App& app) {
                   "IMU noise model, EuRoC/Kalibr sensor.yaml (densities, random walks, rate_hz, optional T_BS); "
                   "default: EuRoC's ADIS16448");
   sim->add_option("--imu-rate", options->imu_rate_hz, "IMU rate [Hz] (default: rate_hz of the noise model, 200)")
-      ->check(positive_number());
+      ->check(positive_number(simulation::kMaxSampleRateHz));
   add_vector3_option(sim, "--gravity", options->gravity, "world gravity vector [m/s^2]");
   add_vector3_option(sim, "--gyro-bias", options->gyro_bias, "initial gyroscope bias [rad/s] (IMU frame)");
   add_vector3_option(sim, "--accel-bias", options->accel_bias, "initial accelerometer bias [m/s^2] (IMU frame)");
   sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")
-      ->check(positive_number())
+      ->check(positive_number(simulation::kMaxSampleRateHz))
       ->capture_default_str();
   sim->add_option("--position-sigma", options->position_sigma_m, "pose position noise per axis [m]")
       ->check(non_negative_number())

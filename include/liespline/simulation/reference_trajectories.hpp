@@ -143,11 +143,15 @@ class DroneMotion {
 
 }  // namespace detail
 
-/// Throws InvalidArgument for a duration that is not finite and in (0, 1e6] s or a knot
-/// spacing ≤ 0.
+/// The longest built-in motion [s] (about 11.6 days).
+inline constexpr double kMaxReferenceDurationS = 1e6;
+
+/// Throws InvalidArgument for a duration that is not finite and in (0, kMaxReferenceDurationS] s
+/// or a knot spacing ≤ 0.
 template <int K = 4>
 SplitSpline<K> reference_trajectory(const ReferenceTrajectoryOptions& options) {
-  if (!std::isfinite(options.duration_s) || !(options.duration_s > 0.0) || options.duration_s > 1e6) {
+  if (!std::isfinite(options.duration_s) || !(options.duration_s > 0.0) ||
+      options.duration_s > kMaxReferenceDurationS) {
     std::ostringstream msg;
     msg << "trajectory duration " << options.duration_s << " s is invalid; it must be in (0, 1e6] s";
     throw InvalidArgument(msg.str());

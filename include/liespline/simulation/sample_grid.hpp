@@ -12,10 +12,13 @@
 
 namespace liespline::simulation {
 
+/// The highest sensor rate: a period of 1 ns.
+inline constexpr double kMaxSampleRateHz = 1e9;
+
 /// The period in ns of a sensor at rate_hz; throws InvalidArgument unless the rate is finite,
-/// positive and at most 1e9 Hz.
+/// positive and at most kMaxSampleRateHz.
 inline TimeNs sample_period_ns(double rate_hz, const char* what) {
-  if (!std::isfinite(rate_hz) || !(rate_hz > 0.0) || rate_hz > 1e9) {
+  if (!std::isfinite(rate_hz) || !(rate_hz > 0.0) || rate_hz > kMaxSampleRateHz) {
     std::ostringstream msg;
     msg.precision(17);
     msg << what << " = " << rate_hz << " Hz is invalid; it must be in (0, 1e9] Hz";
