@@ -127,6 +127,7 @@ if(TARGET liespline)
   liespline_add_cli_test(test_cli_simulate)
   liespline_add_cli_test(test_cli_fit liespline::fit)  # fit_choice_names.hpp
   liespline_add_cli_test(test_cli_demo)
+  liespline_add_cli_test(test_cli_outputs liespline::fit)  # FitOptions{}: the defaults --help must show
   liespline_short_fits_in_slow_builds(test_cli_demo)
 endif()
 

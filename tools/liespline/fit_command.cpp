@@ -104,6 +104,11 @@ void run_fit(const FitCommandOptions& o) {
     throw_usage_error("--order " + std::to_string(o.order) + " with --jacobians autodiff: supported orders are [" +
                       std::to_string(kMinAutodiffFitOrder) + ", " + std::to_string(kMaxAutodiffFitOrder) + "]");
   }
+  const int prior_derivative = o.smoothness == "acceleration" ? 2 : 3;
+  if (o.smoothness != "none" && o.order <= prior_derivative) {  // that derivative is piecewise constant
+    throw_usage_error("--smoothness " + o.smoothness + " needs --order " + std::to_string(prior_derivative + 1) +
+                      " or higher; --order is " + std::to_string(o.order));
+  }
   if (o.pose_format != "csv" && !(o.csv == io::PoseCsvColumns{})) {
     throw_usage_error("--csv-time-column, --csv-time-unit and --csv-columns apply to --pose-format csv only");
   }
@@ -128,7 +133,7 @@ void run_fit(const FitCommandOptions& o) {
   options.max_iterations = o.max_iterations;
   if (o.smoothness != "none") {
     SmoothnessPrior prior;
-    prior.derivative = o.smoothness == "acceleration" ? 2 : 3;
+    prior.derivative = prior_derivative;
     prior.rotation_density = o.smoothness_density.at(0);
     prior.position_density = o.smoothness_density.at(1);
     options.smoothness = prior;
