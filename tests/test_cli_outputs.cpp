@@ -28,10 +28,10 @@
 namespace liespline {
 namespace {
 
+namespace fs = std::filesystem;
 using test::quoted;
 using test::read_text;
 using test::ToolRun;
-namespace fs = std::filesystem;
 
 fs::path example_spline() { return fs::path(LIESPLINE_SOURCE_DIR) / "examples" / "data" / "se3_handheld.json"; }
 
