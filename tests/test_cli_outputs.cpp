@@ -438,6 +438,7 @@ TEST_F(Outputs, UsageErrorsExitTwoAndInputErrorsOneInEverySubcommand) {
       {fit + "--duration 1e20", 2, "--duration: 1e20 is invalid; it must be at most"},
       {fit + "--duration 1e-12", 2, "--duration: 1e-12 is invalid; it must be at least"},
       {fit + "--gravity 0,0,inf", 2, "--gravity: inf is invalid"},
+      {fit + "--imu " + missing + " --imu-noise " + missing + " --gravity 0,0,0", 2, "--gravity: 0,0,0 is invalid"},
       {fit + "--imu-noise-scale 1", 2, "--imu-noise-scale"},
       {fit + "--estimate-biases=maybe", 2, "--estimate-biases"},
       {fit + "--smoothness-density 1,-1", 2, "--smoothness-density: -1 is invalid"},

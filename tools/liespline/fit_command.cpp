@@ -104,6 +104,9 @@ void run_fit(const FitCommandOptions& o) {
     throw_usage_error("--order " + std::to_string(o.order) + " with --jacobians autodiff: supported orders are [" +
                       std::to_string(kMinAutodiffFitOrder) + ", " + std::to_string(kMaxAutodiffFitOrder) + "]");
   }
+  if (o.imu_path && vector3_option(o.gravity).norm() == 0.0) {
+    throw_usage_error("--gravity: 0,0,0 is invalid with --imu; the fit keeps |g| and estimates its direction");
+  }
   const int prior_derivative = o.smoothness == "acceleration" ? 2 : 3;
   if (o.smoothness != "none" && o.order <= prior_derivative) {  // that derivative is piecewise constant
     throw_usage_error("--smoothness " + o.smoothness + " needs --order " + std::to_string(prior_derivative + 1) +

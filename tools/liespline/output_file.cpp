@@ -76,6 +76,7 @@ void OutputFile::commit() {
       throw io::FileError("cannot rename '" + temporary_.string() + "' to '" + target_.string() + "': " +
                           error.message());
     }
+    registration_.reset();  // the temporary is gone: nothing for a signal to remove
   }
   committed_ = true;
 }
