@@ -21,9 +21,11 @@
 #include "liespline/optimisation/fit_choice_names.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
 #include "choice_option.hpp"
+#include "help_format.hpp"
 #include "measurement_files.hpp"
 #include "number_checks.hpp"
-#include "output_file.hpp"
+#include "output_paths.hpp"
+#include "output_set.hpp"
 #include "subcommands.hpp"
 #include "usage_error.hpp"
 #include "vector_option.hpp"
@@ -94,15 +96,35 @@ std::filesystem::path beside(const std::string& out, const std::string& suffix) 
   return path.parent_path() / (stem + suffix);
 }
 
+// Every file the fit will write; the bias splines only with --bias-model random-walk-spline.
+std::vector<OutputPath> output_paths(const FitCommandOptions& o) {
+  std::vector<OutputPath> outputs = {{"--out", o.out_path}};
+  if (o.imu_path && o.bias_model == BiasModel::kRandomWalkSpline) {
+    outputs.push_back({"--out", beside(o.out_path, "_gyroscope_bias.json")});
+    if (o.model != TrajectoryModel::kSO3) outputs.push_back({"--out", beside(o.out_path, "_accelerometer_bias.json")});
+  }
+  if (o.report_json_path) outputs.push_back({"--report-json", *o.report_json_path});
+  return outputs;
+}
+
 void run_fit(const FitCommandOptions& o) {
   check_measurement_file_options(o.files, o.imu_path.has_value());
   if (o.jacobians == JacobianMode::kAutodiff && !is_autodiff_fit_order(o.order)) {
     throw_usage_error("--order " + std::to_string(o.order) + " with --jacobians autodiff: supported orders are [" +
                       std::to_string(kMinAutodiffFitOrder) + ", " + std::to_string(kMaxAutodiffFitOrder) + "]");
   }
+  if (o.imu_path && vector3_option(o.gravity).norm() == 0.0) {
+    throw_usage_error("--gravity: 0,0,0 is invalid with --imu; the fit keeps |g| and estimates its direction");
+  }
+  const int prior_derivative = o.smoothness == "acceleration" ? 2 : 3;
+  if (o.smoothness != "none" && o.order <= prior_derivative) {  // that derivative is piecewise constant
+    throw_usage_error("--smoothness " + o.smoothness + " needs --order " + std::to_string(prior_derivative + 1) +
+                      " or higher; --order is " + std::to_string(o.order));
+  }
   if (o.pose_format != "csv" && !(o.csv == io::PoseCsvColumns{})) {
     throw_usage_error("--csv-time-column, --csv-time-unit and --csv-columns apply to --pose-format csv only");
   }
+  check_output_paths(output_paths(o));  // before the files are read and the fit runs
   io::ReadOptions read_options;
   read_options.duplicates = o.duplicates;
   read_options.non_finite = o.files.non_finite;
@@ -123,7 +145,7 @@ void run_fit(const FitCommandOptions& o) {
   options.max_iterations = o.max_iterations;
   if (o.smoothness != "none") {
     SmoothnessPrior prior;
-    prior.derivative = o.smoothness == "acceleration" ? 2 : 3;
+    prior.derivative = prior_derivative;
     prior.rotation_density = o.smoothness_density.at(0);
     prior.position_density = o.smoothness_density.at(1);
     options.smoothness = prior;
@@ -152,7 +174,7 @@ void run_fit(const FitCommandOptions& o) {
     if (!o.estimate_biases) imu.initial_gyroscope_bias = imu.initial_accelerometer_bias = Eigen::Vector3d::Zero();
     imu.bias_model = o.bias_model;
     imu.bias_knot_spacing_ns = seconds_option_to_ns(o.bias_knot_spacing_s, "--bias-knot-spacing");
-    imu.gravity = vector3_option(o.gravity, "--gravity");
+    imu.gravity = vector3_option(o.gravity);
     imu.estimate_gravity = o.estimate_gravity && imu.use_accelerometer;
     imu.estimate_time_offset = o.estimate_time_offset;
     imu.max_time_offset_s = o.max_time_offset_s;
@@ -190,15 +212,17 @@ void run_fit(const FitCommandOptions& o) {
   const FitResult result = fit_trajectory(input, options);
   // A fit far from its noise model is still written (exit 0), but never silently, not even with --quiet.
   for (const FitWarning& w : result.report.warnings) std::fprintf(stderr, "liespline fit: warning: %s\n", w.message.c_str());
-  io::write_spline_description(result.spline, o.out_path);
+  // The spline, the bias splines and the JSON report are written together or not at all.
+  OutputSet outputs;
+  outputs.add(o.out_path) << io::format_spline_description(result.spline);
   std::vector<std::filesystem::path> bias_files;
   if (result.gyroscope_bias_spline) {
     bias_files.push_back(beside(o.out_path, "_gyroscope_bias.json"));
-    io::write_spline_description(*result.gyroscope_bias_spline, bias_files.back());
+    outputs.add(bias_files.back()) << io::format_spline_description(*result.gyroscope_bias_spline);
   }
   if (result.accelerometer_bias_spline) {
     bias_files.push_back(beside(o.out_path, "_accelerometer_bias.json"));
-    io::write_spline_description(*result.accelerometer_bias_spline, bias_files.back());
+    outputs.add(bias_files.back()) << io::format_spline_description(*result.accelerometer_bias_spline);
   }
 
   if (o.report_json_path) {
@@ -220,10 +244,9 @@ void run_fit(const FitCommandOptions& o) {
                   {"window_end_ns", last}};
     j["output"] = o.out_path;
     j["fit"] = nlohmann::ordered_json::parse(report_to_json(result.report));
-    OutputFile report(std::filesystem::path(*o.report_json_path));
-    report.stream() << j.dump(2) << "\n";
-    report.commit();
+    outputs.add(*o.report_json_path) << j.dump(2) << "\n";
   }
+  outputs.commit();
   if (o.quiet) return;
   std::ostringstream text;
   text << "poses: " << o.poses_path << " (" << o.pose_format << "), " << all_poses.size() << " read, "
@@ -289,8 +312,12 @@ void add_fit_command(CLI::App& app) {
       ->delimiter(',')
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_option("--out", o->out_path, "the fitted spline (liespline-spline/1 JSON), written atomically")->required();
-  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE");
+  fit->add_option("--out", o->out_path,
+                  std::string("the fitted spline (liespline-spline/1 JSON); ") + kOutputFileHelp)
+      ->type_name("FILE")
+      ->required();
+  fit->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE (like --out)")
+      ->type_name("FILE");
   add_choice_option(fit, o->model,
                     "split: R3xSO3 (position and rotation splines on shared knots); se3: joint SE3 spline; so3: "
                     "orientation only (pose rotations, gyroscope)");
@@ -304,23 +331,22 @@ void add_fit_command(CLI::App& app) {
                   "auto: chosen from the data by held-out residuals (the report says which and why); or the "
                   "largest knot spacing in SECONDS (rounded to whole ns; shortened so that whole segments span "
                   "the poses exactly)")
-      ->check(word_or_positive_number("auto"))
+      ->check(word_or("auto", seconds_duration()))
       ->capture_default_str();
-  fit->add_flag("--bridge-gaps,!--no-bridge-gaps", o->bridge_gaps,
-                "where a gap leaves knots without measurements, add a weak acceleration prior with densities "
-                "from the data (default on; off: such gaps are an error)");
+  add_switch(fit, "--bridge-gaps", o->bridge_gaps,
+             "where a gap leaves knots without measurements, add a weak acceleration prior with densities from "
+             "the data (off: such gaps are an error)");
   fit->add_option("--position-sigma", o->position_sigma_m, "pose position noise per axis [m]")
       ->check(positive_number())
       ->capture_default_str();
   fit->add_option("--rotation-sigma", o->rotation_sigma_rad, "pose rotation noise per axis [rad]")
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_flag("--estimate-biases,!--no-estimate-biases", o->estimate_biases,
-                "estimate the gyroscope and accelerometer biases (default on; off: held at zero)");
-  fit->add_flag("--estimate-gravity,!--no-estimate-gravity", o->estimate_gravity,
-                "estimate the gravity direction, |g| fixed (default on)");
-  fit->add_flag("--estimate-time-offset", o->estimate_time_offset,
-                "estimate the IMU clock offset (trajectory time = IMU stamp + offset)");
+  add_switch(fit, "--estimate-biases", o->estimate_biases,
+             "estimate the gyroscope and accelerometer biases (off: held at zero)");
+  add_switch(fit, "--estimate-gravity", o->estimate_gravity, "estimate the gravity direction, |g| fixed");
+  add_switch(fit, "--estimate-time-offset", o->estimate_time_offset,
+             "estimate the IMU clock offset (trajectory time = IMU stamp + offset)");
   fit->add_option("--max-time-offset", o->max_time_offset_s, "bound on |offset| [s]")
       ->check(positive_number())
       ->capture_default_str();
@@ -329,7 +355,7 @@ void add_fit_command(CLI::App& app) {
                     "constant, or random-walk-spline: a linear bias spline with a random-walk prior (knots every "
                     "--bias-knot-spacing s; written to OUT_gyroscope_bias.json and OUT_accelerometer_bias.json)");
   fit->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")
-      ->check(positive_number())
+      ->check(seconds_duration())
       ->capture_default_str();
   fit->add_option("--smoothness", o->smoothness,
                   "prior pulling a derivative to zero: none, acceleration or jerk (keeps gaps well posed)")
@@ -341,10 +367,10 @@ void add_fit_command(CLI::App& app) {
       ->delimiter(',')
       ->check(positive_number())
       ->capture_default_str();
-  fit->add_flag("--estimate-noise,!--no-estimate-noise", o->estimate_noise,
-                "estimate each sensor's noise level (position, rotation, gyroscope, accelerometer) from its "
-                "residuals, re-fitting until the scales settle, the given sigmas and IMU noise being start "
-                "values; the report gives each sensor's scale (default on; off: the given noise is the model)");
+  add_switch(fit, "--estimate-noise", o->estimate_noise,
+             "estimate each sensor's noise level (position, rotation, gyroscope, accelerometer) from its "
+             "residuals, re-fitting until the scales settle, the given sigmas and IMU noise being start values; "
+             "the report gives each sensor's scale (off: the given noise is the model)");
   add_choice_option(fit, o->loss, "robust loss on the measurements");
   fit->add_option("--loss-scale", o->loss_scale, "robust loss scale in sigma units")
       ->check(positive_number())
@@ -363,10 +389,10 @@ void add_fit_command(CLI::App& app) {
                     "equal consecutive time stamps in a file: error, or keep-first (the later rows are skipped and "
                     "counted)");
   fit->add_option("--from", o->from_s, "use measurements from this many seconds after the first pose")
-      ->check(non_negative_number())
+      ->check(seconds_duration(true))
       ->capture_default_str();
   fit->add_option("--duration", o->duration_s, "use this many seconds of measurements (default: all)")
-      ->check(positive_number());
+      ->check(seconds_duration());
   fit->add_flag("--quiet", o->quiet, "no progress lines and no text report (errors are still printed)");
   fit->footer(
       "The spline covers the poses in the window; IMU samples outside it are left out and counted\n"

@@ -39,6 +39,7 @@ struct SimulateOptions {
 };
 
 void run_simulate(const SimulateOptions& options) {
+  check_output_paths(scenario_output_paths("--out-dir", options.out_dir));
   ScenarioSettings settings;
   settings.spline_path = options.spline_path;
   settings.reference.motion =
@@ -48,9 +49,9 @@ void run_simulate(const SimulateOptions& options) {
   settings.reference.t0_ns = options.start_ns;
   if (options.imu_noise_path) settings.imu_noise = io::read_imu_noise(*options.imu_noise_path);
   settings.imu_rate_hz = options.imu_rate_hz.value_or(settings.imu_noise.rate_hz);
-  settings.gravity = vector3_option(options.gravity, "--gravity");
-  settings.initial_gyroscope_bias = vector3_option(options.gyro_bias, "--gyro-bias");
-  settings.initial_accelerometer_bias = vector3_option(options.accel_bias, "--accel-bias");
+  settings.gravity = vector3_option(options.gravity);
+  settings.initial_gyroscope_bias = vector3_option(options.gyro_bias);
+  settings.initial_accelerometer_bias = vector3_option(options.accel_bias);
   settings.poses.rate_hz = options.pose_rate_hz;
   settings.poses.position_sigma_m = options.position_sigma_m;
   settings.poses.rotation_sigma_rad = options.rotation_sigma_rad;
@@ -98,7 +99,11 @@ void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* sim = app.add_subcommand(
       "simulate", "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion");
-  sim->add_option("--out-dir", options->out_dir, "directory to write the files to (created if needed)")->required();
+  sim->add_option("--out-dir", options->out_dir,
+                  "directory to write the files to (created if needed); all of the files are written or none, "
+                  "each like eval --out")
+      ->type_name("DIR")
+      ->required();
   CLI::Option* spline = sim->add_option("--spline", options->spline_path,
                                         "ground truth from a spline file (SE3 or R3xSO3); simulates its whole interval");
   CLI::Option* trajectory =
@@ -109,11 +114,11 @@ void add_simulate_command(CLI::App& app) {
           ->capture_default_str();
   CLI::Option* duration = sim->add_option("--duration", options->duration_s,
                                           "built-in motion: length [s], rounded up to whole truth knot intervals")
-                              ->check(positive_number())
+                              ->check(positive_number(simulation::kMaxReferenceDurationS))
                               ->capture_default_str();
   CLI::Option* knots = sim->add_option("--truth-knot-spacing", options->truth_knot_spacing_s,
                                        "built-in motion: knot spacing of the ground-truth spline (order 4) [s]")
-                           ->check(positive_number())
+                           ->check(seconds_duration())
                            ->capture_default_str();
   CLI::Option* start = sim->add_option("--start-ns", options->start_ns,
                                        "built-in motion: start time, int64 ns (default a Unix-epoch time)")
@@ -126,12 +131,12 @@ void add_simulate_command(CLI::App& app) {
                   "IMU noise model, EuRoC/Kalibr sensor.yaml (densities, random walks, rate_hz, optional T_BS); "
                   "default: EuRoC's ADIS16448");
   sim->add_option("--imu-rate", options->imu_rate_hz, "IMU rate [Hz] (default: rate_hz of the noise model, 200)")
-      ->check(positive_number());
+      ->check(positive_number(simulation::kMaxSampleRateHz));
   add_vector3_option(sim, "--gravity", options->gravity, "world gravity vector [m/s^2]");
   add_vector3_option(sim, "--gyro-bias", options->gyro_bias, "initial gyroscope bias [rad/s] (IMU frame)");
   add_vector3_option(sim, "--accel-bias", options->accel_bias, "initial accelerometer bias [m/s^2] (IMU frame)");
   sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")
-      ->check(positive_number())
+      ->check(positive_number(simulation::kMaxSampleRateHz))
       ->capture_default_str();
   sim->add_option("--position-sigma", options->position_sigma_m, "pose position noise per axis [m]")
       ->check(non_negative_number())
