@@ -120,7 +120,7 @@ TEST_F(CliReaders, SharedBroadRecordingFitsFromTheCommandLine) {
   EXPECT_EQ(input["pose_non_finite_skipped"], 118);
   EXPECT_EQ(input["imu_non_finite_skipped"], 0);  // the IMU columns have no NaN
   EXPECT_EQ(input["imu_read"].get<int>(), input["poses_read"].get<int>() + 118);
-  EXPECT_GT(input["imu_in_window"].get<int>(), 2000);
+  EXPECT_GT(input["imu_used"].get<int>(), 2000);
 }
 
 TEST_F(CliReaders, HelpStatesTheOneQuaternionTolerance) {

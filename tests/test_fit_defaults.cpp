@@ -38,9 +38,13 @@ using ::testing::HasSubstr;
 using test::message_of;
 
 #ifdef LIESPLINE_SHORT_FITS
-constexpr double kDurationS = 3.0;  // sanitizer and unoptimised builds: the same checks on less data
+// Sanitizer and unoptimised builds: the same checks on less data, and the oracle's sweep over the
+// spacings around the ones chosen.
+constexpr double kDurationS = 3.0;
+const std::vector<TimeNs> kSweptSpacings{50'000'000, 25'000'000, 12'500'000};
 #else
 constexpr double kDurationS = 8.0;
+const std::vector<TimeNs> kSweptSpacings{200'000'000, 100'000'000, 50'000'000, 25'000'000, 12'500'000};
 #endif
 constexpr TimeNs kTruthKnots = 5'000'000;
 
@@ -241,8 +245,7 @@ TEST_P(DefaultKnots, WithinOneAndAHalfOfTheOracle) {
   std::cout << format_report(chosen.report);
 
   TruthError best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  for (const TimeNs spacing : {TimeNs{200'000'000}, TimeNs{100'000'000}, TimeNs{50'000'000}, TimeNs{25'000'000},
-                               TimeNs{12'500'000}}) {
+  for (const TimeNs spacing : kSweptSpacings) {
     for (const double pose_sigma : {0.01, 0.001}) {  // the default, and the simulated noise
       FitOptions options = defaults_with(r.noise);
       options.knot_spacing_ns = spacing;

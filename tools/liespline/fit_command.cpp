@@ -260,8 +260,7 @@ void run_fit(const FitCommandOptions& o) {
     text << "imu: " << *o.imu_path << ", " << all_imu.size() << " read, "
          << input.imu.size() - result.report.dropped_imu - result.report.duplicate_imu << " used, "
          << result.report.dropped_imu << " outside the poses' window" << skipped_rows(imu_report) << "; noise "
-         << imu_noise_source(o.files) << "
-";
+         << imu_noise_source(o.files) << "\n";
   }
   text << "model: " << to_name(o.model) << ", order " << o.order << ", knot spacing " << result.report.dt_ns
        << " ns (" << (options.knot_spacing_ns ? "--knot-spacing " + o.knot_spacing : "auto") << "), "
