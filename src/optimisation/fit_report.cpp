@@ -89,8 +89,10 @@ std::string format_report(const FitReport& r) {
     out << "knot spacing: " << r.knot_spacing_choice << "\n";
     for (const KnotSpacingTrial& trial : r.knot_spacing_trials) {
       out << "  trial dt " << 1e-9 * static_cast<double>(trial.dt_ns) << " s" << (trial.chosen ? " (chosen)" : "")
-          << ": held-out rms/sigma";
-      for (const SensorResidualRms& s : trial.held_out) out << " " << s.sensor << " " << s.normalised_rms.norm() / std::sqrt(3.0);
+          << ": held-out rms";
+      for (const SensorResidualRms& s : trial.held_out) {
+        out << " " << s.sensor << " " << s.rms.norm() / std::sqrt(3.0) << " " << s.unit;
+      }
       out << "\n";
     }
   }

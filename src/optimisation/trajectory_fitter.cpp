@@ -457,6 +457,23 @@ struct SensorSigmas {
     }
     return o;
   }
+
+  /// One reweighting step: each sensor's scale times the RMS of its normalised residuals over the
+  /// axes (the variance-component estimate Σz²/3N of a fit with these scales). `changed`: whether
+  /// some scale moved by more than 2 %.
+  SensorSigmas reweighted(const std::vector<SensorResidualRms>& residuals, bool& changed) const {
+    SensorSigmas next = *this;
+    changed = false;
+    for (const SensorResidualRms& s : residuals) {
+      const double factor = std::sqrt(s.normalised_rms.squaredNorm() / 3.0);
+      if (!std::isfinite(factor) || !(factor > 0.0)) continue;  // exact data: nothing to scale by
+      double& scale = next.scale.at(s.sensor);
+      const double scaled = std::clamp(scale * factor, 1e-6, 1e6);
+      changed = changed || std::abs(scaled / scale - 1.0) > 0.02;
+      scale = scaled;
+    }
+    return next;
+  }
 };
 
 /// Adds the solver's work of `from` (iterations, solves, times) to `into`.
@@ -471,22 +488,16 @@ void add_solver_work(const FitReport& from, FitReport& into) {
 /// the RMS of its normalised residuals over the axes (the variance-component estimate Σz²/3N of
 /// the last fit) and fits again, until no sensor's factor differs from 1 by more than 2 %. The
 /// report is the last fit's, with the solver counts and times of all rounds.
-FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& p, const FitOptions& given) {
-  SensorSigmas sigmas;
-  FitResult result = fit(p, given).result;
+/// `start`: the scales to begin with (those the knot-spacing search reached, or 1).
+FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& p, const FitOptions& given,
+                                   SensorSigmas start = {}) {
+  SensorSigmas sigmas = start;
+  FitResult result = fit(p, sigmas.applied_to(given)).result;
   FitReport totals = result.report;
   int rounds = 1;
   for (; rounds < kMaxNoiseRounds; ++rounds) {
-    SensorSigmas next = sigmas;
     bool changed = false;
-    for (const SensorResidualRms& s : result.report.residual_rms) {
-      const double factor = std::sqrt(s.normalised_rms.squaredNorm() / 3.0);
-      if (!std::isfinite(factor) || !(factor > 0.0)) continue;  // exact data: nothing to scale by
-      double& scale = next.scale.at(s.sensor);
-      const double scaled = std::clamp(scale * factor, 1e-6, 1e6);
-      changed = changed || std::abs(scaled / scale - 1.0) > 0.02;
-      scale = scaled;
-    }
+    const SensorSigmas next = sigmas.reweighted(result.report.residual_rms, changed);
     if (!changed) break;
     sigmas = next;
     result = fit(p, sigmas.applied_to(given)).result;
@@ -498,15 +509,15 @@ FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& 
   report.solves = totals.solves;
   report.solve_time_s = totals.solve_time_s;
   report.solve_times = totals.solve_times;
-  report.initial_cost = totals.initial_cost;  // of the first fit, with the given σ
+  report.initial_cost = totals.initial_cost;  // of the first fit, with the start scales
   for (SensorResidualRms& s : report.residual_rms) s.sigma_scale = sigmas.scale.at(s.sensor);
   report.warnings = noise_model_warnings(report.residual_rms);
   return result;
 }
 
-/// The fit of a plan, with FitOptions::estimate_noise if set.
-FitResult fit_plan(FitFunction fit, const FitPlan& plan) {
-  FitResult result = plan.options.estimate_noise ? fit_with_estimated_noise(fit, plan.prepared, plan.options)
+/// The fit of a plan, with FitOptions::estimate_noise if set (from the scales `start`).
+FitResult fit_plan(FitFunction fit, const FitPlan& plan, const SensorSigmas& start = {}) {
+  FitResult result = plan.options.estimate_noise ? fit_with_estimated_noise(fit, plan.prepared, plan.options, start)
                                                  : fit(plan.prepared, plan.options).result;
   result.report.bridging_prior = plan.bridging;
   return result;
@@ -523,9 +534,12 @@ double median_step_ns(const std::vector<Sample>& list) {
   return static_cast<double>(*middle);
 }
 
+/// Mean over the sensors of log(held-out RMS): in physical units, so that trials whose σ differ
+/// (reweighted as the search goes) compare; a difference of scores is the log of the geometric
+/// mean of the sensors' RMS ratios, whatever their σ.
 double held_out_score(const std::vector<SensorResidualRms>& held_out) {
   double sum = 0.0;
-  for (const SensorResidualRms& s : held_out) sum += std::log(std::max(s.normalised_rms.norm(), 1e-300));
+  for (const SensorResidualRms& s : held_out) sum += std::log(std::max(s.rms.norm(), 1e-300));
   return held_out.empty() ? 0.0 : sum / static_cast<double>(held_out.size());
 }
 
@@ -534,8 +548,8 @@ std::pair<double, std::string> best_improvement(const KnotSpacingTrial& coarse, 
   std::pair<double, std::string> best{-std::numeric_limits<double>::infinity(), ""};
   for (const SensorResidualRms& f : fine.held_out) {
     for (const SensorResidualRms& c : coarse.held_out) {
-      if (c.sensor != f.sensor || !(c.normalised_rms.norm() > 0.0)) continue;
-      const double improvement = 1.0 - f.normalised_rms.norm() / c.normalised_rms.norm();
+      if (c.sensor != f.sensor || !(c.rms.norm() > 0.0)) continue;
+      const double improvement = 1.0 - f.rms.norm() / c.rms.norm();
       if (improvement > best.first) best = {improvement, f.sensor};
     }
   }
@@ -566,8 +580,12 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
   const double finest = std::isfinite(densest_step) ? 2.0 * kMinSamplesPerKnot * densest_step : 1.0;
   TimeNs dt = std::max<TimeNs>(kAutoKnotSpacingStartNs, static_cast<TimeNs>(std::ceil(finest)));
 
+  // With FitOptions::estimate_noise each trial is weighted by one reweighting step from the last
+  // (so that a sensor whose stated noise is far off, as an IMU's static sensor.yaml in flight, does
+  // not steer the search); the scales carry on into the final fit.
   FitOptions trial_options = options;
-  trial_options.estimate_noise = false;  // the search compares spacings under the given noise
+  trial_options.estimate_noise = false;
+  SensorSigmas sigmas;
   std::vector<KnotSpacingTrial> trials;
   FitReport work;
   std::string reason;
@@ -579,7 +597,7 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
     }
     std::optional<FitPlan> plan;
     try {
-      plan = plan_fit(measurements, trial_options, dt, true);
+      plan = plan_fit(measurements, sigmas.applied_to(trial_options), dt, true);
     } catch (const InvalidArgument& e) {
       if (trials.empty()) {  // too few measurements to hold half out: one fit at the start spacing
         reason = "too few measurements for held-out trials (" + std::string(e.what()) + ")";
@@ -592,6 +610,10 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
     add_solver_work(outcome.result.report, work);
     KnotSpacingTrial trial{plan->prepared.grid.dt_ns, outcome.held_out, held_out_score(outcome.held_out), false};
     trials.push_back(trial);
+    if (options.estimate_noise) {
+      bool changed = false;
+      sigmas = sigmas.reweighted(outcome.result.report.residual_rms, changed);
+    }
     if (trials.size() < 2) continue;
     const KnotSpacingTrial& coarse = trials[trials.size() - 2];
     const auto [improvement, sensor] = best_improvement(coarse, trial);
@@ -608,7 +630,7 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
     best->chosen = true;
     chosen = best->dt_ns;
   }
-  FitResult result = fit_plan(fit, plan_fit(measurements, options, chosen, false));
+  FitResult result = fit_plan(fit, plan_fit(measurements, options, chosen, false), sigmas);
   FitReport& report = result.report;
   add_solver_work(work, report);
   report.knot_spacing_trials = std::move(trials);

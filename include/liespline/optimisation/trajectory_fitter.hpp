@@ -218,6 +218,7 @@ inline constexpr int kMaxNoiseRounds = 8;
 /// the search halves it while some sensor's held-out residual RMS improves by more than
 /// kKnotSearchImprovement and their geometric mean improves at all, and takes the trial with the
 /// lowest geometric mean. Trials stop at kMinSamplesPerKnot samples of the densest list per knot.
+/// With estimate_noise each trial's σ are one reweighting step on from the last trial's.
 inline constexpr TimeNs kAutoKnotSpacingStartNs = 400'000'000;
 inline constexpr double kKnotSearchImprovement = 0.10;
 inline constexpr double kMinSamplesPerKnot = 2.0;
@@ -282,7 +283,7 @@ inline constexpr double kGapFactor = 5.0;
 struct KnotSpacingTrial {
   TimeNs dt_ns = 0;
   std::vector<SensorResidualRms> held_out;
-  double score = 0.0;   ///< mean over the sensors of log(held-out normalised RMS); lower is better
+  double score = 0.0;   ///< mean over the sensors of log(held-out RMS [unit]); lower is better
   bool chosen = false;
 };
 
