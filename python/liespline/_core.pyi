@@ -297,7 +297,7 @@ def fit_trajectory(
     function_tolerance: float = 1e-8,
     gradient_tolerance: float = 1e-10,
     parameter_tolerance: float = 1e-8,
-    estimate_noise: bool = False,
+    estimate_noise: bool = True,
     bridge_gaps: bool = True,
     progress: Optional[Callable[[dict[str, Any]], None]] = None,
 ) -> Tuple[Spline, FitReport]:
