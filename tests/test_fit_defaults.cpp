@@ -271,9 +271,17 @@ TEST_P(DefaultKnots, WithinOneAndAHalfOfTheOracle) {
   EXPECT_FALSE(chosen.report.knot_spacing_choice.empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(HandheldShake, DefaultKnots,
-                         ::testing::Values(Intensity{2.0, 100.0, 200.0}, Intensity{8.0, 200.0, 400.0},
-                                           Intensity{25.0, 300.0, 1000.0}),
+#ifdef LIESPLINE_SHORT_FITS
+// Under the sanitizers the 25 rad/s case (1000 Hz IMU) alone took 300 s; the code is the same.
+const auto kIntensities = ::testing::Values(Intensity{2.0, 100.0, 200.0}, Intensity{8.0, 200.0, 400.0});
+const auto kOffsets = ::testing::Values(-0.010, 0.003);
+#else
+const auto kIntensities = ::testing::Values(Intensity{2.0, 100.0, 200.0}, Intensity{8.0, 200.0, 400.0},
+                                            Intensity{25.0, 300.0, 1000.0});
+const auto kOffsets = ::testing::Values(-0.010, -0.003, -0.001, 0.001, 0.003, 0.010);
+#endif
+
+INSTANTIATE_TEST_SUITE_P(HandheldShake, DefaultKnots, kIntensities,
                          [](const auto& info) { return "peak_" + std::to_string(static_cast<int>(info.param.peak_rate)); });
 
 // ---------------------------------------------------------------- time offset
@@ -307,7 +315,7 @@ TEST_P(TimeOffset, RecoveredWithinThreeSigmaAndNeverWorse) {
   EXPECT_LE(report.final_cost, *report.final_cost_without_time_offset * (1.0 + 1e-6));
 }
 
-INSTANTIATE_TEST_SUITE_P(Simulated, TimeOffset, ::testing::Values(-0.010, -0.003, -0.001, 0.001, 0.003, 0.010),
+INSTANTIATE_TEST_SUITE_P(Simulated, TimeOffset, kOffsets,
                          [](const auto& info) {
                            const int ms = static_cast<int>(std::lround(1000.0 * info.param));
                            return (ms < 0 ? "minus_" : "plus_") + std::to_string(std::abs(ms)) + "_ms";

@@ -227,15 +227,22 @@ std::vector<Sample> inside(std::vector<Sample> list, const char* name, TimeNs lo
   return out;
 }
 
-/// The gaps of a sorted list: steps longer than kGapFactor median steps.
+/// Median spacing of consecutive time stamps [ns] (0 for fewer than two samples).
 template <class Sample>
-void find_gaps(const std::vector<Sample>& list, const char* name, std::vector<MeasurementGap>& gaps) {
-  if (list.size() < 3) return;
+double median_step_ns(const std::vector<Sample>& list) {
+  if (list.size() < 2) return 0.0;
   std::vector<TimeNs> steps;
   for (std::size_t n = 1; n < list.size(); ++n) steps.push_back(list[n].t_ns - list[n - 1].t_ns);
   const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
   std::nth_element(steps.begin(), middle, steps.end());
-  const double limit = kGapFactor * static_cast<double>(*middle);
+  return static_cast<double>(*middle);
+}
+
+/// The gaps of a sorted list: steps longer than kGapFactor median steps.
+template <class Sample>
+void find_gaps(const std::vector<Sample>& list, const char* name, std::vector<MeasurementGap>& gaps) {
+  if (list.size() < 3) return;
+  const double limit = kGapFactor * median_step_ns(list);
   for (std::size_t n = 1; n < list.size(); ++n) {
     if (static_cast<double>(list[n].t_ns - list[n - 1].t_ns) > limit) gaps.push_back({name, list[n - 1].t_ns, list[n].t_ns});
   }
@@ -523,16 +530,6 @@ FitResult fit_plan(FitFunction fit, const FitPlan& plan, const SensorSigmas& sta
   return result;
 }
 
-/// Median spacing of consecutive time stamps [ns] (0 for fewer than two samples).
-template <class Sample>
-double median_step_ns(const std::vector<Sample>& list) {
-  if (list.size() < 2) return 0.0;
-  std::vector<TimeNs> steps;
-  for (std::size_t n = 1; n < list.size(); ++n) steps.push_back(list[n].t_ns - list[n - 1].t_ns);
-  const auto middle = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-  std::nth_element(steps.begin(), middle, steps.end());
-  return static_cast<double>(*middle);
-}
 
 /// Mean over the sensors of log(held-out RMS): in physical units, so that trials whose σ differ
 /// (reweighted as the search goes) compare; a difference of scores is the log of the geometric
@@ -603,7 +600,7 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
         reason = "too few measurements for held-out trials (" + std::string(e.what()) + ")";
         break;
       }
-      reason = "at " + seconds_text(dt) + " every other measurement no longer determines the knots";
+      reason = "at " + seconds_text(dt) + " the trial cannot be laid out (" + std::string(e.what()) + ")";
       break;
     }
     const fitting::FitOutcome outcome = fit(plan->prepared, plan->options);
