@@ -410,6 +410,54 @@ TEST_F(Fit, DuplicatesKeepFirstIsReportedNotSilent) {
   EXPECT_EQ(nlohmann::json::parse(read_text(dir_ / "r.json"))["input"]["pose_duplicates_skipped"], 1);
 }
 
+// A recording with a 1 s hole: the fit bridges it (default), the spline file keeps the gap, eval
+// warns with the number of requested times inside it and info marks it; times outside it are quiet.
+TEST_F(Fit, GapsTravelWithTheSplineToEvalAndInfo) {
+  const fs::path sim = dir_ / "sim";
+  ASSERT_EQ(run("simulate --quiet --trajectory handheld --duration 4 --pose-rate 100 --out-dir " + quoted(sim)).status, 0);
+  std::vector<PoseSample> poses = io::read_tum_trajectory(sim / "poses_tum.txt").samples;
+  const TimeNs hole_begin = poses.front().t_ns + 1'500'000'000, hole_end = hole_begin + 1'000'000'000;
+  std::erase_if(poses, [&](const PoseSample& p) { return p.t_ns > hole_begin && p.t_ns < hole_end; });
+  const fs::path holed = dir_ / "holed.txt";
+  io::write_tum_trajectory(holed, poses);
+  const ToolRun fit = run("fit --quiet --poses " + quoted(holed) + " --knot-spacing 0.1 --out " + quoted(dir_ / "s.json"));
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const io::SplineDescription spline = io::read_spline_description(dir_ / "s.json");
+  ASSERT_EQ(spline.measurement_gaps.size(), 1u);
+  const MeasurementGap& gap = spline.measurement_gaps[0];
+  EXPECT_EQ(gap.list, "poses");
+  const auto last_before = std::prev(std::upper_bound(poses.begin(), poses.end(), hole_begin,
+                                                      [](TimeNs t, const PoseSample& p) { return t < p.t_ns; }));
+  EXPECT_EQ(gap.begin_ns, last_before->t_ns);
+  EXPECT_EQ(gap.end_ns, std::next(last_before)->t_ns);
+
+  // eval --rate 100 from t_min: the grid times strictly inside the gap, counted here.
+  const ToolRun eval = run("eval " + quoted(dir_ / "s.json") + " --rate 100 --out " + quoted(dir_ / "e.csv"));
+  ASSERT_EQ(eval.status, 0) << eval.err;
+  const TimeNs t_min = poses.front().t_ns, t_max = poses.back().t_ns;
+  std::size_t total = 0, inside_gap = 0;
+  for (TimeNs t = t_min; t <= t_max; t += 10'000'000, ++total) inside_gap += inside(gap, t) ? 1 : 0;
+  EXPECT_GT(inside_gap, 90u);
+  EXPECT_NE(eval.err.find("warning: " + std::to_string(inside_gap) + " of " + std::to_string(total) +
+                          " times lie inside gaps"),
+            std::string::npos)
+      << eval.err;
+  EXPECT_NE(eval.err.find("poses " + std::to_string(gap.begin_ns) + " to " + std::to_string(gap.end_ns) + " ns"),
+            std::string::npos)
+      << eval.err;
+  const fs::path outside = file("outside.txt", std::to_string(t_min) + "\n" + std::to_string(gap.begin_ns) + "\n" +
+                                                  std::to_string(gap.end_ns) + "\n");
+  const ToolRun quiet = run("eval " + quoted(dir_ / "s.json") + " --times " + quoted(outside));
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");  // the gap's ends are measurements
+
+  const ToolRun info = run("info " + quoted(dir_ / "s.json") + " --json");
+  ASSERT_EQ(info.status, 0) << info.err;
+  const nlohmann::json j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["measurement_gaps"]["count"], 1);
+  EXPECT_NEAR(j["measurement_gaps"]["longest_s"].get<double>(), 1e-9 * double(gap.end_ns - gap.begin_ns), 1e-12);
+}
+
 TEST_F(Fit, BadOptions) {
   std::string text;
   for (int i = 0; i < 100; ++i) text += std::to_string(1 + i / 50.0) + " " + std::to_string(0.01 * i) + " 0 0 0 0 0 1\n";

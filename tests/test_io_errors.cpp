@@ -207,6 +207,50 @@ TEST(SplineIoErrors, IntervalEndOverflowingInt64) {
                                 {"bad.json", "overflows int64"});
 }
 
+// measurement_gaps is optional; what a fit writes reads back the same, and every malformed entry
+// is named by its index (t0 = 1000, dt = 250, 5 points of order 4: valid interval [1000, 1500] ns).
+TEST(SplineIoErrors, MeasurementGapsRoundTripAndMalformedOnesAreNamed) {
+  const SplineText s = SplineText::se3();
+  const io::SplineDescription read = io::parse_spline_description(
+      s.with("measurement_gaps", R"([{"list": "poses", "begin_ns": 1000, "end_ns": 1200},
+                                     {"list": "imu", "begin_ns": 1100, "end_ns": 1500}])")
+          .text());
+  ASSERT_EQ(read.measurement_gaps.size(), 2u);
+  EXPECT_EQ(read.measurement_gaps[1].list, "imu");
+  EXPECT_EQ(read.measurement_gaps[1].begin_ns, 1100);
+  EXPECT_EQ(read.measurement_gaps[1].end_ns, 1500);
+  const io::SplineDescription again = io::parse_spline_description(io::format_spline_description(read));
+  ASSERT_EQ(again.measurement_gaps.size(), 2u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    EXPECT_EQ(again.measurement_gaps[g].list, read.measurement_gaps[g].list);
+    EXPECT_EQ(again.measurement_gaps[g].begin_ns, read.measurement_gaps[g].begin_ns);
+    EXPECT_EQ(again.measurement_gaps[g].end_ns, read.measurement_gaps[g].end_ns);
+  }
+  // Without gaps the key is not written (files of earlier versions read the same).
+  EXPECT_EQ(io::format_spline_description(io::parse_spline_description(s.text())).find("measurement_gaps"),
+            std::string::npos);
+
+  const auto gaps = [&](const std::string& entries) { return s.with("measurement_gaps", entries).text(); };
+  expect_parse_error(gaps("{}"), {"field \"measurement_gaps\" must be an array"});
+  expect_parse_error(gaps("[1]"), {"measurement_gaps[0] must be an object {list, begin_ns, end_ns}"});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 1000}])"),
+                     {"measurement_gaps[0]: missing field \"end_ns\""});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 1000, "end_ns": 1200, "why": 1}])"),
+                     {"measurement_gaps[0]: unknown field \"why\"", "valid fields: list, begin_ns, end_ns"});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 1000, "end_ns": 1200},
+                              {"list": "poses", "begin_ns": 1300, "end_ns": 1400, "end_ns": 1450}])"),
+                     {"measurement_gaps[1]: duplicate field \"end_ns\""});
+  expect_parse_error(gaps(R"([{"list": "", "begin_ns": 1000, "end_ns": 1200}])"), {"measurement_gaps[0]: \"list\" is empty"});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 1200, "end_ns": 1200}])"),
+                     {"measurement_gaps[0]: begin_ns 1200 is not before end_ns 1200"});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 1400, "end_ns": 1501}])"),
+                     {"measurement_gaps[0]: [1400, 1501] ns is outside the valid interval [1000, 1500] ns"});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 999, "end_ns": 1200}])"), {"outside the valid interval"});
+  expect_parse_error(gaps(R"([{"list": "poses", "begin_ns": 1300, "end_ns": 1400},
+                              {"list": "imu", "begin_ns": 1100, "end_ns": 1200}])"),
+                     {"measurement_gaps[1]: begin_ns 1100 is before the previous gap's 1300"});
+}
+
 TEST(SplineIoErrors, RequestedTypeMustMatchTheFile) {
   const std::string se3 = SplineText::se3().text();
   expect_error<io::FormatError>([&] { io::spline_from_json<UniformSpline<SE3d, 5>>(se3, "a.json"); },

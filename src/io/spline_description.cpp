@@ -11,9 +11,11 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -27,8 +29,16 @@ using Json = nlohmann::json;
 
 constexpr std::array<GroupKind, 4> kGroups = {GroupKind::kSO3, GroupKind::kSE3, GroupKind::kR3xSO3,
                                               GroupKind::kRn};
-constexpr std::array<std::string_view, 7> kKeys = {"format", "group", "dim",           "order",
-                                                   "t0_ns",  "dt_ns", "control_points"};
+constexpr std::array<std::string_view, 8> kKeys = {"format", "group", "dim",           "order",
+                                                   "t0_ns",  "dt_ns", "control_points", "measurement_gaps"};
+constexpr std::array<std::string_view, 3> kGapKeys = {"list", "begin_ns", "end_ns"};
+
+template <std::size_t N>
+std::string listed(const std::array<std::string_view, N>& names) {
+  std::string text;
+  for (std::string_view name : names) text += (text.empty() ? "" : ", ") + std::string(name);
+  return text;
+}
 
 std::string layout(GroupKind group, int dim) {
   switch (group) {
@@ -137,6 +147,42 @@ std::size_t line_of_second_key(std::string_view text, const std::string& key) {
   return 1;
 }
 
+// Gaps lie inside the valid interval [t0, t0 + (N - K + 1) dt], sorted, with begin < end.
+void check_gaps(const SplineDescription& d) {
+  const __int128 t_max = static_cast<__int128>(d.t0_ns) +
+                         static_cast<__int128>(d.control_points.size() - static_cast<std::size_t>(d.order) + 1) * d.dt_ns;
+  for (std::size_t g = 0; g < d.measurement_gaps.size(); ++g) {
+    const MeasurementGap& gap = d.measurement_gaps[g];
+    const std::string where = "measurement_gaps[" + std::to_string(g) + "]";
+    if (gap.list.empty()) fail(d.source, where + ": \"list\" is empty; it names the measurement list (poses, imu)");
+    if (gap.begin_ns >= gap.end_ns) {
+      fail(d.source, where + ": begin_ns " + std::to_string(gap.begin_ns) + " is not before end_ns " +
+                         std::to_string(gap.end_ns));
+    }
+    if (gap.begin_ns < d.t0_ns || static_cast<__int128>(gap.end_ns) > t_max) {
+      fail(d.source, where + ": [" + std::to_string(gap.begin_ns) + ", " + std::to_string(gap.end_ns) +
+                         "] ns is outside the valid interval [" + std::to_string(d.t0_ns) + ", " +
+                         std::to_string(static_cast<long long>(t_max)) + "] ns");
+    }
+    if (g > 0 && gap.begin_ns < d.measurement_gaps[g - 1].begin_ns) {
+      fail(d.source, where + ": begin_ns " + std::to_string(gap.begin_ns) + " is before the previous gap's " +
+                         std::to_string(d.measurement_gaps[g - 1].begin_ns) + "; gaps are sorted by begin_ns");
+    }
+  }
+}
+
+MeasurementGap parse_gap(const Json& entry, std::size_t index, const std::string& source) {
+  const std::string where = "measurement_gaps[" + std::to_string(index) + "]";
+  if (!entry.is_object()) fail(source, where + " must be an object {" + listed(kGapKeys) + "}, got " + shown(entry));
+  for (const auto& item : entry.items()) {
+    if (std::find(kGapKeys.begin(), kGapKeys.end(), item.key()) == kGapKeys.end()) {
+      fail(source, where + ": unknown field \"" + escaped_text(item.key()) + "\"; valid fields: " + listed(kGapKeys));
+    }
+  }
+  return {required_string(entry, "list", source + ": " + where), required_int64(entry, "begin_ns", source + ": " + where),
+          required_int64(entry, "end_ns", source + ": " + where)};
+}
+
 // The spline is evaluated (cumulative form) through the increments between neighbouring control
 // points: finite control points whose increment overflows (1e308 next to -1e308), or whose
 // increment over dt overflows in a derivative up to the jerk (what `liespline eval` writes), would
@@ -207,18 +253,28 @@ void validate(const SplineDescription& d) {
     }
   }
   check_finite_evaluation(d);
+  check_gaps(d);
 }
 
 SplineDescription parse_spline_description(std::string_view json_text, std::string source) {
   json_text = without_byte_order_mark(json_text);
   Json root;
-  // nlohmann keeps the last of repeated keys silently; a file with two "t0_ns" is ambiguous.
-  std::set<std::string> top_level_keys;
+  // nlohmann keeps the last of repeated keys silently; a file with two "t0_ns" is ambiguous. The
+  // keys of every open object are kept; objects below the top level are measurement_gaps entries.
+  std::vector<std::set<std::string>> open_objects;
+  std::size_t gap_objects = 0;
   std::string duplicate_key;
-  const auto note_duplicates = [&](int depth, Json::parse_event_t event, Json& parsed) {
-    if (event == Json::parse_event_t::key && depth == 1 && duplicate_key.empty() &&
-        !top_level_keys.insert(parsed.get<std::string>()).second) {
+  std::optional<std::size_t> duplicate_in_gap;
+  const auto note_duplicates = [&](int, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start) {
+      if (open_objects.size() == 1) ++gap_objects;
+      open_objects.emplace_back();
+    } else if (event == Json::parse_event_t::object_end) {
+      open_objects.pop_back();
+    } else if (event == Json::parse_event_t::key && duplicate_key.empty() && !open_objects.empty() &&
+               !open_objects.back().insert(parsed.get<std::string>()).second) {
       duplicate_key = parsed.get<std::string>();
+      if (open_objects.size() > 1) duplicate_in_gap = gap_objects - 1;
     }
     return true;
   };
@@ -228,6 +284,10 @@ SplineDescription parse_spline_description(std::string_view json_text, std::stri
     // nlohmann names the line, column and text it stopped at (NaN is not JSON), or the number
     // that overflows a double (1e999); its excerpt of the text may hold raw bytes.
     fail(source, "not valid JSON: " + escaped_text(e.what()));
+  }
+  if (duplicate_in_gap) {
+    fail(source, "measurement_gaps[" + std::to_string(*duplicate_in_gap) + "]: duplicate field \"" +
+                     escaped_text(duplicate_key) + "\"; each field may appear once");
   }
   if (!duplicate_key.empty()) {
     fail(source + ":" + std::to_string(line_of_second_key(json_text, duplicate_key)),
@@ -239,7 +299,7 @@ SplineDescription parse_spline_description(std::string_view json_text, std::stri
     for (std::string_view key : kKeys) known = known || item.key() == key;
     if (!known) {
       fail(source, "unknown field \"" + escaped_text(item.key()) +
-                       "\"; valid fields: format, group, dim (Rn only), order, t0_ns, dt_ns, control_points");
+                       "\"; valid fields: " + listed(kKeys) + " (dim for Rn only)");
     }
   }
 
@@ -269,6 +329,10 @@ SplineDescription parse_spline_description(std::string_view json_text, std::stri
   for (std::size_t m = 0; m < points.size(); ++m) {
     d.control_points.push_back(parse_control_point(points[m], m, d));
   }
+  if (const auto gaps = root.find("measurement_gaps"); gaps != root.end()) {
+    if (!gaps->is_array()) fail(d.source, "field \"measurement_gaps\" must be an array, got " + shown(*gaps));
+    for (std::size_t g = 0; g < gaps->size(); ++g) d.measurement_gaps.push_back(parse_gap((*gaps)[g], g, d.source));
+  }
   validate(d);
   return d;
 }
@@ -291,7 +355,14 @@ std::string format_spline_description(const SplineDescription& d) {
     }
     out += m + 1 < d.control_points.size() ? "],\n" : "]\n";
   }
-  out += "  ]\n}\n";
+  out += d.measurement_gaps.empty() ? "  ]\n" : "  ],\n  \"measurement_gaps\": [\n";
+  for (std::size_t g = 0; g < d.measurement_gaps.size(); ++g) {
+    const MeasurementGap& gap = d.measurement_gaps[g];
+    out += "    {\"list\": " + Json(gap.list).dump() + ", \"begin_ns\": " + std::to_string(gap.begin_ns) +
+           ", \"end_ns\": " + std::to_string(gap.end_ns) + (g + 1 < d.measurement_gaps.size() ? "},\n" : "}\n");
+  }
+  if (!d.measurement_gaps.empty()) out += "  ]\n";
+  out += "}\n";
   return out;
 }
 

@@ -4,9 +4,11 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <exception>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "fit_problem.hpp"
 
@@ -33,6 +35,19 @@ class ProgressCallback final : public ceres::IterationCallback {
  private:
   const std::function<void(const FitProgress&)>& progress_;
 };
+
+// The gaps as the spline file keeps them: clipped to the valid interval, sorted by their start.
+std::vector<MeasurementGap> gaps_inside(std::vector<MeasurementGap> gaps, TimeNs t_min_ns, TimeNs t_max_ns) {
+  for (MeasurementGap& gap : gaps) {
+    gap.begin_ns = std::max(gap.begin_ns, t_min_ns);
+    gap.end_ns = std::min(gap.end_ns, t_max_ns);
+  }
+  gaps.erase(std::remove_if(gaps.begin(), gaps.end(), [](const MeasurementGap& g) { return g.begin_ns >= g.end_ns; }),
+             gaps.end());
+  std::stable_sort(gaps.begin(), gaps.end(),
+                   [](const MeasurementGap& a, const MeasurementGap& b) { return a.begin_ns < b.begin_ns; });
+  return gaps;
+}
 
 ceres::Solver::Options solver_options(const FitOptions& options) {
   ceres::Solver::Options solver;
@@ -112,6 +127,7 @@ FitOutcome run_fit(FitProblem& fit, const PreparedFit& prepared, const FitOption
   report.duplicate_imu = prepared.duplicate_imu;
   report.gaps = prepared.gaps;
   fit.finish(*problem, outcome);
+  outcome.result.spline.measurement_gaps = gaps_inside(report.gaps, report.t_min_ns, report.t_max_ns);
   report.warnings = noise_model_warnings(report.residual_rms);
   return outcome;
 }

@@ -1,6 +1,8 @@
 // `liespline eval`: value and derivatives up to jerk of a spline file, as CSV (the spline's own
 // derivatives, or body-frame / world-frame ones), or its poses as a TUM trajectory.
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -59,18 +61,64 @@ void write_output(const EvalOptions& options, const LoadedSpline& spline, const 
             times, out);
 }
 
+std::string seconds_text(TimeNs duration_ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", 1e-9 * static_cast<double>(duration_ns));
+  return text;
+}
+
+// The times inside the spline file's measurement gaps, where the spline is bridged by its prior:
+// a warning on stderr with the count and the gaps that hold them (the longest first).
+void warn_about_times_in_gaps(const std::vector<MeasurementGap>& gaps, const std::vector<TimeNs>& times) {
+  struct Held {
+    const MeasurementGap* gap;
+    std::size_t first, end;  // the times strictly inside the gap: times[first, end)
+  };
+  std::vector<Held> held;
+  for (const MeasurementGap& gap : gaps) {
+    const auto first = std::upper_bound(times.begin(), times.end(), gap.begin_ns);
+    const auto end = std::lower_bound(first, times.end(), gap.end_ns);
+    if (first != end) held.push_back({&gap, std::size_t(first - times.begin()), std::size_t(end - times.begin())});
+  }
+  if (held.empty()) return;
+  // Gaps of different lists may overlap: count each time once (held is sorted by `first`).
+  std::size_t inside = 0, covered_to = 0;
+  for (const Held& h : held) {
+    inside += h.end - std::min(h.end, std::max(h.first, covered_to));
+    covered_to = std::max(covered_to, h.end);
+  }
+  std::stable_sort(held.begin(), held.end(), [](const Held& a, const Held& b) {
+    return a.gap->end_ns - a.gap->begin_ns > b.gap->end_ns - b.gap->begin_ns;
+  });
+  std::string listed;
+  constexpr std::size_t kListed = 5;
+  for (std::size_t n = 0; n < std::min(held.size(), kListed); ++n) {
+    const MeasurementGap& g = *held[n].gap;
+    listed += (n ? "; " : "") + g.list + " " + std::to_string(g.begin_ns) + " to " + std::to_string(g.end_ns) +
+              " ns (" + seconds_text(g.end_ns - g.begin_ns) + " s, " + std::to_string(held[n].end - held[n].first) +
+              " times)";
+  }
+  if (held.size() > kListed) listed += "; and " + std::to_string(held.size() - kListed) + " more gaps";
+  std::fprintf(stderr,
+               "liespline eval: warning: %zu of %zu times lie inside gaps of the data the spline was fitted to, "
+               "where it is bridged by its prior rather than measured: %s\n",
+               inside, times.size(), listed.c_str());
+}
+
 void run_eval(const EvalOptions& options) {
   if (options.format == "tum" && options.frame) {
     throw_usage_error("--frame selects CSV columns; it cannot be combined with --format tum (poses only)");
   }
   if (options.out_path) check_output_paths({{"--out", *options.out_path}});
-  const std::unique_ptr<const LoadedSpline> spline = load_spline(io::read_spline_description(options.spline_path));
+  const io::SplineDescription description = io::read_spline_description(options.spline_path);
+  const std::unique_ptr<const LoadedSpline> spline = load_spline(description);
   const SplineShape& shape = spline->shape();
   // Every input check happens before the first byte is written.
   require_supported(options, shape);
   const SampleTimes samples = options.times_path ? read_times_file(*options.times_path)
                                                  : rate_grid(shape.t_min_ns, shape.t_max_ns, *options.rate_hz);
   require_inside(samples, shape.t_min_ns, shape.t_max_ns, options.spline_path);
+  warn_about_times_in_gaps(description.measurement_gaps, samples.times);
   OutputFile output(options.out_path ? std::optional<std::filesystem::path>(*options.out_path) : std::nullopt);
   write_output(options, *spline, samples.times, output.stream());
   output.commit();

@@ -29,6 +29,7 @@ struct Peak {
   std::string name, unit;
   double value = -1.0;  // below any norm: the first sample always sets it
   TimeNs t_ns = 0;
+  const MeasurementGap* in_gap = nullptr;  // the measurement gap t_ns lies in, if any
   void update(double norm, TimeNs t) {
     if (norm > value) {
       value = norm;
@@ -44,7 +45,20 @@ struct SplineInfo {
   std::size_t control_points = 0, segments = 0;
   std::size_t evaluations = 0;
   std::vector<Peak> peaks;
+  std::vector<MeasurementGap> gaps;  ///< of the data the spline was fitted to (spline file)
+  TimeNs gaps_total_ns = 0, longest_gap_ns = 0;
 };
+
+// Where the spline was fitted across gaps, its maxima there come from the bridging prior.
+void note_gaps(SplineInfo& info) {
+  for (const MeasurementGap& gap : info.gaps) {
+    info.gaps_total_ns += gap.end_ns - gap.begin_ns;
+    info.longest_gap_ns = std::max(info.longest_gap_ns, gap.end_ns - gap.begin_ns);
+    for (Peak& peak : info.peaks) {
+      if (!peak.in_gap && inside(gap, peak.t_ns)) peak.in_gap = &gap;
+    }
+  }
+}
 
 // Samples t = t_i + j·Δt/S for every segment i and j = 0 … S − 1 (integer ns, rounded down), and
 // t_max: S·segments + 1 evaluations.
@@ -63,9 +77,10 @@ std::size_t for_each_sample_time(const SplineShape& shape, int per_knot, Visit&&
   return count + 1;
 }
 
-SplineInfo summarise(const LoadedSpline& spline, int per_knot) {
+SplineInfo summarise(const LoadedSpline& spline, std::vector<MeasurementGap> gaps, int per_knot) {
   const SplineShape& shape = spline.shape();
   SplineInfo info;
+  info.gaps = std::move(gaps);
   info.group = std::string(io::group_name(shape.group));
   info.dim = shape.dim;
   info.order = shape.order;
@@ -101,6 +116,7 @@ SplineInfo summarise(const LoadedSpline& spline, int per_knot) {
     });
     info.peaks = std::move(peaks);
   }
+  note_gaps(info);
   return info;
 }
 
@@ -130,11 +146,16 @@ std::string as_text(const SplineInfo& info, const std::string& path, int per_kno
   for (const Peak& peak : info.peaks) {
     std::string label = peak.name;
     label.resize(std::max<std::size_t>(label.size(), 34), ' ');
-    out << label << " " << number(peak.value) << " " << peak.unit << " at t = " << peak.t_ns << " ns\n";
+    out << label << " " << number(peak.value) << " " << peak.unit << " at t = " << peak.t_ns << " ns"
+        << (peak.in_gap ? " (inside a gap in the " + peak.in_gap->list + ": bridged, not measured)" : "") << "\n";
   }
   out << "(maxima sampled at " << per_knot << " points per knot interval, t_i + j*dt/" << per_knot
       << ", and at t_max: " << info.evaluations << " evaluations; angular quantities in the body frame, "
       << "linear ones world-frame derivatives of the position, gravity not included)\n";
+  if (!info.gaps.empty()) {
+    out << "measurement gaps  " << info.gaps.size() << ", " << seconds(info.gaps_total_ns) << " s in all, the longest "
+        << seconds(info.longest_gap_ns) << " s (the fitted data had none there; the spline is bridged by its prior)\n";
+  }
   return out.str();
 }
 
@@ -159,17 +180,21 @@ std::string as_json(const SplineInfo& info, const std::string& path, int per_kno
   static const char* const kRnKeys[2] = {"max_speed", "max_acceleration"};
   for (std::size_t i = 0; i < info.peaks.size(); ++i) {
     const char* key = info.group == "Rn" ? kRnKeys[i] : kKeys[i];
-    peaks[key] = {{"value", info.peaks[i].value}, {"unit", info.peaks[i].unit}, {"t_ns", info.peaks[i].t_ns}};
+    peaks[key] = {{"value", info.peaks[i].value}, {"unit", info.peaks[i].unit}, {"t_ns", info.peaks[i].t_ns},
+                  {"inside_gap", info.peaks[i].in_gap != nullptr}};
   }
   j["maxima"] = peaks;
   j["samples_per_knot"] = per_knot;
   j["evaluations"] = info.evaluations;
+  j["measurement_gaps"] = {{"count", info.gaps.size()},
+                           {"total_s", ns_to_seconds(info.gaps_total_ns)},
+                           {"longest_s", ns_to_seconds(info.longest_gap_ns)}};
   return j.dump(2) + "\n";
 }
 
 void run_info(const InfoOptions& options) {
-  const SplineInfo info =
-      summarise(*load_spline(io::read_spline_description(options.spline_path)), options.samples_per_knot);
+  const io::SplineDescription description = io::read_spline_description(options.spline_path);
+  const SplineInfo info = summarise(*load_spline(description), description.measurement_gaps, options.samples_per_knot);
   std::cout << (options.json ? as_json(info, options.spline_path, options.samples_per_knot)
                              : as_text(info, options.spline_path, options.samples_per_knot));
   std::cout.flush();

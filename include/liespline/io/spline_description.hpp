@@ -3,9 +3,12 @@
 //
 //   {"format": "liespline-spline/1", "group": "SO3" | "SE3" | "R3xSO3" | "Rn",
 //    "dim": n (Rn only), "order": k, "t0_ns": int64, "dt_ns": int64,
-//    "control_points": [[...], ...]}
+//    "control_points": [[...], ...],
+//    "measurement_gaps": [{"list": "poses", "begin_ns": int64, "end_ns": int64}, ...]}  (optional)
 //
 // Control points: SO3 [qx,qy,qz,qw]; SE3 and R3xSO3 [qx,qy,qz,qw,tx,ty,tz]; Rn [x1,...,xn].
+// measurement_gaps: the gaps of the data a fitted spline came from (written only when there are
+// any); inside them the spline is bridged by its prior, and `eval` warns about times there.
 // Parsing checks everything that does not need the group's arithmetic (fields, types, lengths,
 // finiteness, dt > 0, count ≥ order); quaternion norms are checked when a spline is built.
 // This is the only part of the library that sees JSON (nlohmann_json, in src/io).
@@ -20,6 +23,7 @@
 
 #include "liespline/core/time.hpp"
 #include "liespline/io/io_errors.hpp"
+#include "liespline/measurements/measurement_gap.hpp"
 
 namespace liespline::io {
 
@@ -48,12 +52,14 @@ struct SplineDescription {
   TimeNs t0_ns = 0;
   TimeNs dt_ns = 0;
   std::vector<Eigen::VectorXd> control_points;
+  /// Gaps of the fitted data, sorted by begin_ns, each inside the valid interval (see the file comment).
+  std::vector<MeasurementGap> measurement_gaps;
   std::string source = "<memory>";  ///< file name or similar, prefixed to every error message
 };
 
 /// Throws FormatError, naming the source, the value and the valid range, if the description is
 /// not a well-formed spline: dim, order, dt, the count and length of the control points, and
-/// non-finite values. Group membership (unit quaternions) is checked when a spline is built.
+/// non-finite values, and gaps outside the valid interval. Group membership (unit quaternions) is checked when a spline is built.
 void validate(const SplineDescription& description);
 
 /// Parses and validates JSON text; `source` names it in error messages.

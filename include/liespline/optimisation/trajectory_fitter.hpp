@@ -267,14 +267,6 @@ struct FitWarning {
   std::string message;  ///< what was measured, the likely cause and what to try
 };
 
-/// A stretch without measurements in one list: consecutive samples more than kGapFactor times the
-/// list's median sampling period apart.
-struct MeasurementGap {
-  std::string list;      ///< "poses" or "imu"
-  TimeNs begin_ns = 0;   ///< the last sample before the gap
-  TimeNs end_ns = 0;     ///< the first sample after it
-};
-
 /// Consecutive samples further apart than this many median sampling periods leave a gap.
 inline constexpr double kGapFactor = 5.0;
 
