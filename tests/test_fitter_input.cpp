@@ -214,13 +214,13 @@ TEST(FitterInput, UnsupportedOrdersAndModesNameTheRange) {
   FitOptions options;
   const std::string analytic = range(kMinFitOrder, kMaxFitOrder);
   EXPECT_THAT(rejected(options, kMaxFitOrder + 1),
-              AllOf(HasSubstr("order " + std::to_string(kMaxFitOrder + 1)), HasSubstr("analytic"), HasSubstr(analytic)));
+              AllOf(HasSubstr("order = " + std::to_string(kMaxFitOrder + 1)), HasSubstr("analytic"), HasSubstr(analytic)));
   EXPECT_THAT(rejected(options, kMinFitOrder - 1), HasSubstr(analytic));
   options.jacobians = JacobianMode::kAutodiff;
   const std::string autodiff = range(kMinAutodiffFitOrder, kMaxAutodiffFitOrder);
   for (const int order : {kMinAutodiffFitOrder - 1, kMaxAutodiffFitOrder + 1}) {
     EXPECT_THAT(rejected(options, order),
-                AllOf(HasSubstr("order " + std::to_string(order)), HasSubstr("autodiff"), HasSubstr(autodiff)));
+                AllOf(HasSubstr("order = " + std::to_string(order)), HasSubstr("autodiff"), HasSubstr(autodiff)));
   }
 }
 
@@ -234,7 +234,7 @@ TEST(FitterInput, InvalidOptionsAreNamed) {
   {
     FitOptions o = base;
     o.knot_spacing_ns = 0;
-    expect(o, "knot spacing 0 ns");
+    expect(o, "knot_spacing_ns = 0 ns is invalid");
   }
   {
     FitOptions o = base;
@@ -249,7 +249,7 @@ TEST(FitterInput, InvalidOptionsAreNamed) {
   {
     FitOptions o = base;
     o.model = TrajectoryModel::kSO3;
-    expect(o, "SO(3) model has no position");
+    expect(o, "the so3 model (model) has no position, so the accelerometer cannot be used (imu.use_accelerometer)");
   }
   {
     FitOptions o = base;
@@ -260,7 +260,7 @@ TEST(FitterInput, InvalidOptionsAreNamed) {
     FitOptions o = base;
     o.order = 3;
     o.smoothness = SmoothnessPrior{.derivative = 3};
-    if (is_fit_order(3)) expect(o, "needs an order > 3");  // else the order's range is named first
+    if (is_fit_order(3)) expect(o, "smoothness.derivative = 3 needs order > 3");  // else the order's range is named first
   }
   {
     FitOptions o = base;
@@ -277,6 +277,26 @@ TEST(FitterInput, InvalidOptionsAreNamed) {
     FitOptions o = base;
     o.imu->gravity = Eigen::Vector3d::Zero();
     expect(o, "imu.gravity");
+  }
+}
+
+// Each front end names the options its own way: InvalidFitOption keeps the FitOptions paths apart
+// from the text, and message() re-spells every one of them.
+TEST(FitterInput, InvalidOptionsCarryTheirPathsForEachFrontEnd) {
+  const FitInput input = clean_input(true);
+  FitOptions o;
+  o.imu = imu_options();
+  o.imu->estimate_time_offset = true;
+  o.imu->initial_time_offset_s = 0.2;
+  try {
+    fit_trajectory(input, o);
+    FAIL() << "no InvalidFitOption";
+  } catch (const InvalidFitOption& e) {
+    EXPECT_THAT(e.option_paths(), testing::ElementsAre("imu.initial_time_offset_s", "imu.max_time_offset_s"));
+    const std::string renamed = e.message([](const std::string& path) { return "<" + path + ">"; });
+    EXPECT_THAT(renamed, AllOf(HasSubstr("<imu.initial_time_offset_s> = 0.2 s is invalid"),
+                               HasSubstr("s (<imu.max_time_offset_s>)")));
+    EXPECT_EQ(std::string(e.what()), e.message([](const std::string& path) { return path; }));
   }
 }
 

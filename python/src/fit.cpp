@@ -278,6 +278,24 @@ py::dict fit_choices() {
 
 }  // namespace
 
+// The Python spelling of a FitOptions path, for the library's InvalidFitOption messages: the pose
+// noise is given as keywords, the IMU options as the imu_options dict, nested values as keys.
+std::string python_option_name(const std::string& option_path) {
+  std::string name;
+  std::size_t begin = 0;
+  for (bool first = true; begin <= option_path.size(); first = false) {
+    const std::size_t end = std::min(option_path.find('.', begin), option_path.size());
+    const std::string part = option_path.substr(begin, end - begin);
+    if (first) {
+      name = part == "pose_noise" ? "" : part == "imu" ? "imu_options" : part;
+    } else {
+      name += name.empty() ? part : "['" + part + "']";
+    }
+    begin = end + 1;
+  }
+  return name;
+}
+
 void bind_fit(py::module_& m) {
   bind_fit_report(m);
   m.attr("FIT_CHOICES") = fit_choices();
@@ -346,7 +364,11 @@ void bind_fit(py::module_& m) {
         FitResult result;
         {
           py::gil_scoped_release release;
-          result = fit_trajectory(input, o);
+          try {
+            result = fit_trajectory(input, o);
+          } catch (const InvalidFitOption& e) {
+            throw InvalidArgument(e.message(python_option_name));
+          }
         }
         if (callback_error) throw std::move(*callback_error);
         return py::make_tuple(wrap_spline(make_spline(result.spline, Origin::kFile)), wrap_fit_report(result));

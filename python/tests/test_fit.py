@@ -195,6 +195,24 @@ def test_fit_errors(truth):
                                  imu_options={"gravityy": (0, 0, -9.81)})
     with pytest.raises(liespline.InvalidArgumentError, match=r"imu_options\['noise'\]"):
         liespline.fit_trajectory(poses, imu_options={"noise": {"rate": 200}})
+    # The library's option checks name the keywords and dict keys the caller wrote.
+    with pytest.raises(liespline.InvalidArgumentError,
+                       match=r"^position_sigma_m = 0 is invalid; it must be finite and > 0$"):
+        liespline.fit_trajectory(poses, position_sigma_m=0.0)
+    with pytest.raises(liespline.InvalidArgumentError,
+                       match=r"^smoothness\['rate_hz'\] = -1 is invalid; it must be >= 0"):
+        liespline.fit_trajectory(poses, smoothness={"derivative": 2, "rate_hz": -1.0})
+    imu = {"t_ns": poses["t_ns"], "gyro": poses["position"], "accel": poses["position"]}
+    noise = {"gyroscope_noise_density": 1e-3, "gyroscope_random_walk": 0.0, "accelerometer_noise_density": 1e-2,
+             "accelerometer_random_walk": 0.0, "rate_hz": 0.0}
+    with pytest.raises(liespline.InvalidArgumentError,
+                       match=r"^imu_options\['noise'\]\['rate_hz'\] = 0 is invalid; it must be finite and > 0$"):
+        liespline.fit_trajectory(poses, imu, imu_options={"noise": noise})
+    with pytest.raises(liespline.InvalidArgumentError,
+                       match=r"^imu_options\['initial_time_offset_s'\] = 0.5 s is invalid; it must be finite and within "
+                             r"\[-0.1, 0.1\] s \(imu_options\['max_time_offset_s'\]\)$"):
+        liespline.fit_trajectory(poses, imu, imu_options={"noise": dict(noise, rate_hz=100.0), "estimate_time_offset": True,
+                                                          "initial_time_offset_s": 0.5, "max_time_offset_s": 0.1})
     bad = dict(poses, quaternion=poses["quaternion"] * 1.1)
     with pytest.raises(liespline.InvalidArgumentError, match=r"^poses\['quaternion'\]\[0\]: quaternion"):
         liespline.fit_trajectory(bad)

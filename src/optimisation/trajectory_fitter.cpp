@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -16,16 +17,17 @@
 #include <utility>
 
 #include "fit_problem.hpp"
+#include "liespline/optimisation/fit_choice_names.hpp"
 #include "liespline/optimisation/initialisation.hpp"
 
 namespace liespline {
 namespace {
 
+// The shortest text that reads back to the value ("0.2", not "0.20000000000000001").
 std::string number(double value) {
-  std::ostringstream out;
-  out.precision(17);
-  out << value;
-  return out.str();
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
 }
 
 std::string vector_text(const Eigen::Vector3d& v) {
@@ -37,10 +39,13 @@ std::string vector_text(const Eigen::Vector3d& v) {
 
 std::string range_text(int lo, int hi) { return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]"; }
 
-void require_positive(double value, const std::string& what) {
-  if (!std::isfinite(value) || !(value > 0.0)) {
-    throw InvalidArgument(what + " = " + number(value) + " is invalid; it must be finite and > 0");
-  }
+// Option checks name the options by their FitOptions paths, {0} in the text (InvalidFitOption).
+[[noreturn]] void fail(const std::string& text, std::vector<std::string> option_paths) {
+  throw InvalidFitOption(text, std::move(option_paths));
+}
+
+void require_positive(double value, const std::string& option_path) {
+  if (!std::isfinite(value) || !(value > 0.0)) fail("{0} = " + number(value) + " is invalid; it must be finite and > 0", {option_path});
 }
 
 // ---------------------------------------------------------------- options
@@ -49,61 +54,63 @@ void check_options(const FitOptions& o, bool has_poses) {
   const int lo = autodiff ? kMinAutodiffFitOrder : kMinFitOrder;
   const int hi = autodiff ? kMaxAutodiffFitOrder : kMaxFitOrder;
   if (autodiff ? !is_autodiff_fit_order(o.order) : !is_fit_order(o.order)) {
-    const char* mode = o.jacobians == JacobianMode::kAnalytic ? "analytic" : "autodiff";
-    throw InvalidArgument("spline order " + std::to_string(o.order) + " is not supported with " + mode +
-                          " Jacobians; supported orders are " + range_text(lo, hi));
+    fail("{0} = " + std::to_string(o.order) + " is not supported with " + std::string(to_name(o.jacobians)) +
+             " Jacobians ({1}); supported orders are " + range_text(lo, hi),
+         {"order", "jacobians"});
   }
   if (o.knot_spacing_ns && *o.knot_spacing_ns <= 0) {
-    throw InvalidArgument("knot spacing " + std::to_string(*o.knot_spacing_ns) + " ns is invalid; it must be > 0");
+    fail("{0} = " + std::to_string(*o.knot_spacing_ns) + " ns is invalid; it must be > 0", {"knot_spacing_ns"});
   }
   if (o.interval_begin_ns && o.interval_end_ns && *o.interval_end_ns < *o.interval_begin_ns) {
-    throw InvalidArgument("interval end " + std::to_string(*o.interval_end_ns) + " ns is before its begin " +
-                          std::to_string(*o.interval_begin_ns) + " ns");
+    fail("{0} = " + std::to_string(*o.interval_end_ns) + " ns is before {1} = " + std::to_string(*o.interval_begin_ns) +
+             " ns",
+         {"interval_end_ns", "interval_begin_ns"});
   }
   require_positive(o.pose_noise.position_sigma_m, "pose_noise.position_sigma_m");
   require_positive(o.pose_noise.rotation_sigma_rad, "pose_noise.rotation_sigma_rad");
   if (has_poses && !o.use_pose_rotation && !(o.use_pose_position && o.model != TrajectoryModel::kSO3)) {
-    throw InvalidArgument(
-        "poses are given but neither their rotation nor their position is used (use_pose_rotation, "
-        "use_pose_position; the SO(3) model uses rotations only)");
+    fail("poses are given but neither their rotation ({0}) nor their position ({1}) is used; the so3 model ({2}) "
+         "uses rotations only",
+         {"use_pose_rotation", "use_pose_position", "model"});
   }
-  if (o.threads < 1) throw InvalidArgument("threads = " + std::to_string(o.threads) + " is invalid; it must be >= 1");
+  if (o.threads < 1) fail("{0} = " + std::to_string(o.threads) + " is invalid; it must be >= 1", {"threads"});
   if (o.max_iterations < 1) {
-    throw InvalidArgument("max_iterations = " + std::to_string(o.max_iterations) + " is invalid; it must be >= 1");
+    fail("{0} = " + std::to_string(o.max_iterations) + " is invalid; it must be >= 1", {"max_iterations"});
   }
   if (o.loss != RobustLoss::kNone) require_positive(o.loss_scale, "loss_scale");
-  for (const auto& [value, what] : {std::pair{o.function_tolerance, "function_tolerance"},
+  for (const auto& [value, path] : {std::pair{o.function_tolerance, "function_tolerance"},
                                     std::pair{o.gradient_tolerance, "gradient_tolerance"},
                                     std::pair{o.parameter_tolerance, "parameter_tolerance"}}) {
     if (!std::isfinite(value) || value < 0.0) {
-      throw InvalidArgument(std::string(what) + " = " + number(value) + " is invalid; it must be finite and >= 0");
+      fail("{0} = " + number(value) + " is invalid; it must be finite and >= 0", {path});
     }
   }
   if (o.smoothness) {
     const SmoothnessPrior& s = *o.smoothness;
     if (s.derivative != 2 && s.derivative != 3) {
-      throw InvalidArgument("smoothness.derivative = " + std::to_string(s.derivative) +
-                            " is invalid; it must be 2 (acceleration) or 3 (jerk)");
+      fail("{0} = " + std::to_string(s.derivative) + " is invalid; it must be 2 (acceleration) or 3 (jerk)",
+           {"smoothness.derivative"});
     }
     if (s.derivative >= o.order) {
-      throw InvalidArgument("smoothness.derivative = " + std::to_string(s.derivative) + " needs an order > " +
-                            std::to_string(s.derivative) + " (the derivative of an order-" +
-                            std::to_string(o.order) + " spline is piecewise constant or zero)");
+      fail("{0} = " + std::to_string(s.derivative) + " needs {1} > " + std::to_string(s.derivative) +
+               " (the derivative of an order-" + std::to_string(o.order) + " spline is piecewise constant or zero)",
+           {"smoothness.derivative", "order"});
     }
     require_positive(s.rotation_density, "smoothness.rotation_density");
     if (o.model != TrajectoryModel::kSO3) require_positive(s.position_density, "smoothness.position_density");
     if (!std::isfinite(s.rate_hz) || s.rate_hz < 0.0) {
-      throw InvalidArgument("smoothness.rate_hz = " + number(s.rate_hz) + " is invalid; it must be >= 0 (0: four per knot)");
+      fail("{0} = " + number(s.rate_hz) + " is invalid; it must be >= 0 (0: four per knot)", {"smoothness.rate_hz"});
     }
   }
   if (o.imu) {
     const ImuFitOptions& imu = *o.imu;
     if (!imu.use_gyroscope && !imu.use_accelerometer) {
-      throw InvalidArgument("imu: neither the gyroscope nor the accelerometer is used");
+      fail("neither the gyroscope ({0}) nor the accelerometer ({1}) is used", {"imu.use_gyroscope", "imu.use_accelerometer"});
     }
     if (imu.use_accelerometer && o.model == TrajectoryModel::kSO3) {
-      throw InvalidArgument("imu.use_accelerometer: the SO(3) model has no position; set it to false or use the "
-                            "split or SE(3) model");
+      fail("the so3 model ({1}) has no position, so the accelerometer cannot be used ({0}); turn it off or use the "
+           "split or se3 model",
+           {"imu.use_accelerometer", "model"});
     }
     require_positive(imu.noise.rate_hz, "imu.noise.rate_hz");
     if (imu.use_gyroscope) require_positive(imu.noise.gyroscope_noise_density, "imu.noise.gyroscope_noise_density");
@@ -112,8 +119,8 @@ void check_options(const FitOptions& o, bool has_poses) {
     }
     if (imu.bias_model == BiasModel::kRandomWalkSpline) {
       if (imu.bias_knot_spacing_ns <= 0) {
-        throw InvalidArgument("imu.bias_knot_spacing_ns = " + std::to_string(imu.bias_knot_spacing_ns) +
-                              " is invalid; it must be > 0");
+        fail("{0} = " + std::to_string(imu.bias_knot_spacing_ns) + " ns is invalid; it must be > 0",
+             {"imu.bias_knot_spacing_ns"});
       }
       if (imu.use_gyroscope && imu.estimate_gyroscope_bias) {
         require_positive(imu.noise.gyroscope_random_walk, "imu.noise.gyroscope_random_walk");
@@ -122,32 +129,33 @@ void check_options(const FitOptions& o, bool has_poses) {
         require_positive(imu.noise.accelerometer_random_walk, "imu.noise.accelerometer_random_walk");
       }
     }
-    for (const auto& [bias, what] : {std::pair{&imu.initial_gyroscope_bias, "imu.initial_gyroscope_bias"},
+    for (const auto& [bias, path] : {std::pair{&imu.initial_gyroscope_bias, "imu.initial_gyroscope_bias"},
                                      std::pair{&imu.initial_accelerometer_bias, "imu.initial_accelerometer_bias"}}) {
-      if (*bias && !(*bias)->allFinite()) {
-        throw InvalidArgument(std::string(what) + " = " + vector_text(**bias) + " is invalid; it must be finite");
-      }
+      if (*bias && !(*bias)->allFinite()) fail("{0} = " + vector_text(**bias) + " is invalid; it must be finite", {path});
     }
     if (!imu.gravity.allFinite() || !(imu.gravity.norm() > 0.0)) {
-      throw InvalidArgument("imu.gravity = " + vector_text(imu.gravity) + " is invalid; it must be finite and non-zero");
+      fail("{0} = " + vector_text(imu.gravity) + " is invalid; it must be finite and non-zero", {"imu.gravity"});
     }
     if (!std::isfinite(imu.max_time_offset_s) || imu.max_time_offset_s < 0.0) {
-      throw InvalidArgument("imu.max_time_offset_s = " + number(imu.max_time_offset_s) +
-                            " is invalid; it must be finite and >= 0");
+      fail("{0} = " + number(imu.max_time_offset_s) + " s is invalid; it must be finite and >= 0",
+           {"imu.max_time_offset_s"});
     }
     if (!std::isfinite(imu.initial_time_offset_s) ||
         std::abs(imu.initial_time_offset_s) > (imu.estimate_time_offset ? imu.max_time_offset_s : 1e6)) {
-      throw InvalidArgument("imu.initial_time_offset_s = " + number(imu.initial_time_offset_s) +
-                            " s is invalid; it must be finite and within [-max_time_offset_s, max_time_offset_s]");
+      fail("{0} = " + number(imu.initial_time_offset_s) + " s is invalid; it must be finite and within [-" +
+               number(imu.max_time_offset_s) + ", " + number(imu.max_time_offset_s) + "] s ({1})",
+           {"imu.initial_time_offset_s", "imu.max_time_offset_s"});
     }
     if (!has_poses) {
       if (o.model != TrajectoryModel::kSO3) {
-        throw InvalidArgument("without poses only the SO(3) model can be fitted (the IMU alone leaves position, "
-                              "velocity and gravity unobservable); give poses or use the so3 model");
+        fail("without poses only the so3 model ({0}) can be fitted (the IMU alone leaves position, velocity and "
+             "gravity unobservable); give poses or use the so3 model",
+             {"model"});
       }
       if (imu.estimate_gyroscope_bias) {
-        throw InvalidArgument("without poses the gyroscope bias is not observable (a constant rate offset is "
-                              "indistinguishable from motion); set imu.estimate_gyroscope_bias = false");
+        fail("without poses the gyroscope bias is not observable (a constant rate offset is indistinguishable from "
+             "motion); turn {0} off",
+             {"imu.estimate_gyroscope_bias"});
       }
     }
   }
@@ -642,6 +650,34 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
 }
 
 }  // namespace
+
+namespace {
+std::string with_option_names(const std::string& text, const std::vector<std::string>& option_paths,
+                              const InvalidFitOption::OptionName& name_of) {
+  std::string out;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t open = text.find('{', at), close = text.find('}', open);
+    if (open == std::string::npos || close == std::string::npos) {
+      out += text.substr(at);
+      break;
+    }
+    const std::string index = text.substr(open + 1, close - open - 1);
+    const bool is_index = !index.empty() && index.size() <= 2 && index.find_first_not_of("0123456789") == std::string::npos &&
+                          std::stoul(index) < option_paths.size();
+    out += text.substr(at, open - at) + (is_index ? name_of(option_paths[std::stoul(index)]) : text.substr(open, close - open + 1));
+    at = close + 1;
+  }
+  return out;
+}
+}  // namespace
+
+InvalidFitOption::InvalidFitOption(std::string text, std::vector<std::string> option_paths)
+    : InvalidArgument(with_option_names(text, option_paths, [](const std::string& path) { return path; })),
+      text_(std::move(text)), option_paths_(std::move(option_paths)) {}
+
+std::string InvalidFitOption::message(const OptionName& name_of) const {
+  return with_option_names(text_, option_paths_, name_of);
+}
 
 FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
   const bool use_imu = options.imu.has_value();

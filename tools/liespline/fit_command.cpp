@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -105,6 +108,40 @@ std::vector<OutputPath> output_paths(const FitCommandOptions& o) {
   }
   if (o.report_json_path) outputs.push_back({"--report-json", *o.report_json_path});
   return outputs;
+}
+
+// The CLI option behind a FitOptions path, for the library's InvalidFitOption messages. Values the
+// tool checks itself never reach the library; these are the ones a file (--imu-noise) or a
+// combination of options can still make invalid.
+std::string cli_option_name(const std::string& option_path) {
+  static const std::array<std::pair<std::string_view, std::string_view>, 17> kOptions = {{
+      {"order", "--order"},
+      {"model", "--model"},
+      {"jacobians", "--jacobians"},
+      {"knot_spacing_ns", "--knot-spacing"},
+      {"interval_begin_ns", "--from"},
+      {"interval_end_ns", "--duration"},
+      {"pose_noise.position_sigma_m", "--position-sigma"},
+      {"pose_noise.rotation_sigma_rad", "--rotation-sigma"},
+      {"threads", "--threads"},
+      {"max_iterations", "--max-iterations"},
+      {"loss_scale", "--loss-scale"},
+      {"smoothness.derivative", "--smoothness"},
+      {"smoothness.rotation_density", "--smoothness-density"},
+      {"smoothness.position_density", "--smoothness-density"},
+      {"imu.bias_knot_spacing_ns", "--bias-knot-spacing"},
+      {"imu.gravity", "--gravity"},
+      {"imu.max_time_offset_s", "--max-time-offset"},
+  }};
+  for (const auto& [path, option] : kOptions) {
+    if (option_path == path) return std::string(option);
+  }
+  constexpr std::string_view kNoise = "imu.noise.";
+  if (option_path.starts_with(kNoise)) {
+    if (auto name = imu_noise_option_name(option_path.substr(kNoise.size()))) return *name;
+  }
+  if (option_path == "imu.estimate_gyroscope_bias") return "--estimate-biases";
+  return "the fit setting " + option_path;  // not settable from the command line
 }
 
 void run_fit(const FitCommandOptions& o) {
@@ -209,7 +246,13 @@ void run_fit(const FitCommandOptions& o) {
     };
   }
 
-  const FitResult result = fit_trajectory(input, options);
+  const FitResult result = [&] {
+    try {
+      return fit_trajectory(input, options);
+    } catch (const InvalidFitOption& e) {
+      throw InvalidArgument(e.message(cli_option_name));
+    }
+  }();
   // A fit far from its noise model is still written (exit 0), but never silently, not even with --quiet.
   for (const FitWarning& w : result.report.warnings) std::fprintf(stderr, "liespline fit: warning: %s\n", w.message.c_str());
   // The spline, the bias splines and the JSON report are written together or not at all.

@@ -17,27 +17,37 @@ auto take(Result&& result, io::ReadReport& report) {
   return std::move(result.samples);
 }
 
-// The five noise values: option name, member, file key.
+// The five noise values: option name, member (and its name, as FitOptions paths spell it), description.
 struct NoiseValue {
   const char* option;
   std::optional<double> MeasurementFileOptions::*given;
   double ImuNoise::*value;
+  const char* member;
   const char* description;
 };
 constexpr std::array<NoiseValue, 5> kNoiseValues = {{
     {"--gyroscope-noise-density", &MeasurementFileOptions::gyroscope_noise_density, &ImuNoise::gyroscope_noise_density,
-     "gyroscope white noise [rad/s/sqrt(Hz)] (Kalibr/EuRoC gyroscope_noise_density)"},
+     "gyroscope_noise_density", "gyroscope white noise [rad/s/sqrt(Hz)] (Kalibr/EuRoC gyroscope_noise_density)"},
     {"--gyroscope-random-walk", &MeasurementFileOptions::gyroscope_random_walk, &ImuNoise::gyroscope_random_walk,
-     "gyroscope bias random walk [rad/s^2/sqrt(Hz)] (gyroscope_random_walk)"},
+     "gyroscope_random_walk", "gyroscope bias random walk [rad/s^2/sqrt(Hz)] (gyroscope_random_walk)"},
     {"--accelerometer-noise-density", &MeasurementFileOptions::accelerometer_noise_density,
-     &ImuNoise::accelerometer_noise_density, "accelerometer white noise [m/s^2/sqrt(Hz)] (accelerometer_noise_density)"},
+     &ImuNoise::accelerometer_noise_density, "accelerometer_noise_density",
+     "accelerometer white noise [m/s^2/sqrt(Hz)] (accelerometer_noise_density)"},
     {"--accelerometer-random-walk", &MeasurementFileOptions::accelerometer_random_walk,
-     &ImuNoise::accelerometer_random_walk, "accelerometer bias random walk [m/s^3/sqrt(Hz)] (accelerometer_random_walk)"},
-    {"--imu-rate", &MeasurementFileOptions::imu_rate_hz, &ImuNoise::rate_hz,
+     &ImuNoise::accelerometer_random_walk, "accelerometer_random_walk",
+     "accelerometer bias random walk [m/s^3/sqrt(Hz)] (accelerometer_random_walk)"},
+    {"--imu-rate", &MeasurementFileOptions::imu_rate_hz, &ImuNoise::rate_hz, "rate_hz",
      "IMU sample rate [Hz] (rate_hz, Kalibr update_rate)"},
 }};
 
 }  // namespace
+
+std::optional<std::string> imu_noise_option_name(const std::string& member) {
+  for (const NoiseValue& v : kNoiseValues) {
+    if (member == v.member) return std::string(v.option) + " (or its value in the --imu-noise file)";
+  }
+  return std::nullopt;
+}
 
 bool MeasurementFileOptions::any_noise_value() const {
   for (const NoiseValue& v : kNoiseValues) {

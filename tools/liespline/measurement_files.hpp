@@ -34,6 +34,10 @@ struct MeasurementFileOptions {
   bool any_noise_value() const;
 };
 
+/// The option that gives ImuNoise member `member` ("gyroscope_noise_density"), for messages; none
+/// for a member without one.
+std::optional<std::string> imu_noise_option_name(const std::string& member);
+
 /// --non-finite, --imu-format, --imu-csv-*, --imu-noise and the five noise values.
 void add_measurement_file_options(CLI::App* fit, MeasurementFileOptions& options);
 

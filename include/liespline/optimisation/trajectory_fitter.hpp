@@ -343,6 +343,23 @@ struct FitResult {
   FitReport report;
 };
 
+/// An invalid FitOptions value, or an invalid combination. The message names the options it is
+/// about as FitOptions member paths ("pose_noise.position_sigma_m", "imu.noise.rate_hz"), written
+/// {0}, {1}, ... in the text, so that each front end can spell them as its user wrote them (the CLI
+/// as its options, Python as its keywords) through message(); what() spells the C++ paths.
+class InvalidFitOption : public InvalidArgument {
+ public:
+  using OptionName = std::function<std::string(const std::string& option_path)>;
+  InvalidFitOption(std::string text, std::vector<std::string> option_paths);
+  /// The message with each {i} replaced by name_of(option_paths()[i]).
+  std::string message(const OptionName& name_of) const;
+  const std::vector<std::string>& option_paths() const { return option_paths_; }
+
+ private:
+  std::string text_;
+  std::vector<std::string> option_paths_;
+};
+
 /// A measurement outside the spline's interval (OutOfRangePolicy::kThrow): an OutOfRange whose
 /// message also names the list ("poses", "imu") and the index.
 class MeasurementOutOfRange : public OutOfRange {
