@@ -119,6 +119,7 @@ liespline_short_fits_in_slow_builds(test_fit_defaults)
 
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
 liespline_add_test(test_simulation LABEL numerics)
+liespline_add_test(test_camera_models LABEL numerics)
 if(TARGET liespline)
   find_package(nlohmann_json 3.10 REQUIRED)
   function(liespline_add_cli_test name)
