@@ -223,6 +223,23 @@ TYPED_TEST(CameraModelTest, ProjectUnprojectRoundTrip) {
   }
 }
 
+// (f(x + h e_i) − f(x − h e_i))/2h column by column, h = 1e-6 · max(1, |x_i|): the truncation error
+// O(h²) and the rounding error O(ε |f|/h) both stay below 1e-7 of the Jacobians here.
+template <int Size, class PixelOf>
+Eigen::Matrix<double, 2, Size> central_differences(const Eigen::Matrix<double, Size, 1>& x, PixelOf&& pixel_of) {
+  Eigen::Matrix<double, 2, Size> jacobian;
+  for (int i = 0; i < Size; ++i) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x(i)));
+    Eigen::Matrix<double, Size, 1> plus = x, minus = x;
+    plus(i) += h;
+    minus(i) -= h;
+    Vector2d pixel_plus, pixel_minus;
+    EXPECT_TRUE(pixel_of(plus, &pixel_plus) && pixel_of(minus, &pixel_minus)) << "step " << i << " left the domain";
+    jacobian.col(i) = (pixel_plus - pixel_minus) / (2 * h);
+  }
+  return jacobian;
+}
+
 TYPED_TEST(CameraModelTest, JacobiansMatchCentralDifferences) {
   using Model = TypeParam;
   constexpr int N = Model::kParameterCount;
@@ -238,27 +255,12 @@ TYPED_TEST(CameraModelTest, JacobiansMatchCentralDifferences) {
       EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), 1e-6 * scale)
           << what << " at " << point.transpose() << "\nanalytic\n" << analytic << "\nnumeric\n" << numeric;
     };
-    Eigen::Matrix<double, 2, 3> numeric_point;
-    for (int i = 0; i < 3; ++i) {
-      const double h = 1e-6 * std::max(1.0, point.norm());
-      Vector3d plus = point, minus = point;
-      plus(i) += h;
-      minus(i) -= h;
-      Vector2d pixel_plus, pixel_minus;
-      ASSERT_TRUE(Model::project(q, plus, &pixel_plus) && Model::project(q, minus, &pixel_minus));
-      numeric_point.col(i) = (pixel_plus - pixel_minus) / (2 * h);
-    }
-    expect_close(d_point, numeric_point, "d_pixel_d_point");
-    Eigen::Matrix<double, 2, N> numeric_parameters;
-    for (int i = 0; i < N; ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs(q(i)));
-      auto plus = q, minus = q;
-      plus(i) += h;
-      minus(i) -= h;
-      Vector2d pixel_plus, pixel_minus;
-      ASSERT_TRUE(Model::project(plus, point, &pixel_plus) && Model::project(minus, point, &pixel_minus));
-      numeric_parameters.col(i) = (pixel_plus - pixel_minus) / (2 * h);
-    }
+    expect_close(d_point, central_differences(point, [&](const Vector3d& p, Vector2d* out) {
+                   return Model::project(q, p, out);
+                 }), "d_pixel_d_point");
+    const Eigen::Matrix<double, 2, N> numeric_parameters = central_differences(q, [&](const auto& p, Vector2d* out) {
+      return Model::project(p, point, out);
+    });
     expect_close(d_parameters, numeric_parameters, "d_pixel_d_parameters");
   }
 }

@@ -22,20 +22,11 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-#include "liespline/camera/projection_denominator.hpp"
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
 namespace detail {
-
-template <class T, int Rows, int Cols>
-bool all_finite(const Eigen::Matrix<T, Rows, Cols>& m) {
-  using std::isfinite;
-  for (int i = 0; i < m.size(); ++i) {
-    if (!isfinite(m.data()[i])) return false;
-  }
-  return true;
-}
 
 /// Newton's iterations solving distort(m) = md for m, started at md (the distortions are small
 /// perturbations of the identity near the axis). Each step must stay in the distortion's domain
@@ -48,14 +39,12 @@ bool undistort(const Eigen::Matrix<T, Distortion::kCoefficientCount, 1>& coeffic
   // Relative to |md| + 1: a few ulps of the normalised coordinates, far below 1e-9 px at any focal length.
   const T tolerance = T(1e-15) * (T(1) + distorted.norm());
   Eigen::Matrix<T, 2, 1> m = distorted;
-  Eigen::Matrix<T, 2, 1> md;
-  Eigen::Matrix<T, 2, 2> d_md_d_m;
-  Eigen::Matrix<T, 2, Distortion::kCoefficientCount> d_md_d_coefficients;
+  DistortedPoint<T, Distortion::kCoefficientCount> md;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-    if (!Distortion::distort(coefficients, m, &md, &d_md_d_m, &d_md_d_coefficients)) return false;
-    const Eigen::Matrix<T, 2, 1> residual = md - distorted;
+    if (!Distortion::distort(coefficients, m, &md)) return false;
+    const Eigen::Matrix<T, 2, 1> residual = md.value - distorted;
     const bool converged = residual.norm() <= tolerance;
-    m -= d_md_d_m.inverse() * residual;
+    m -= md.d_point.inverse() * residual;
     if (!all_finite(m)) return false;
     if (converged) {
       *undistorted = m;
@@ -109,13 +98,11 @@ struct CameraModel {
     Eigen::Matrix<T, 2, kProjectionParameterCount> d_m_d_projection;
     detail::normalised_point_from_denominator(point_in_camera, den, &m, &d_m_d_point, &d_m_d_projection);
 
-    Eigen::Matrix<T, 2, 1> md;
-    Eigen::Matrix<T, 2, 2> d_md_d_m;
-    Eigen::Matrix<T, 2, kDistortionCount> d_md_d_coefficients;
-    if (!Distortion::distort(coefficients, m, &md, &d_md_d_m, &d_md_d_coefficients)) return false;
+    detail::DistortedPoint<T, kDistortionCount> md;
+    if (!Distortion::distort(coefficients, m, &md)) return false;
 
-    const Eigen::Matrix<T, 2, 1> result(fu * md.x() + parameters(kProjectionParameterCount + 2),
-                                        fv * md.y() + parameters(kProjectionParameterCount + 3));
+    const Eigen::Matrix<T, 2, 1> result(fu * md.value.x() + parameters(kProjectionParameterCount + 2),
+                                        fv * md.value.y() + parameters(kProjectionParameterCount + 3));
     if (!detail::all_finite(result)) return false;
     *pixel = result;
     // Row i of the pixel is f_i times row i of md: scale the rows instead of multiplying by diag(f).
@@ -124,13 +111,13 @@ struct CameraModel {
       matrix.row(1) *= fv;
       return matrix;
     };
-    if (d_pixel_d_point != nullptr) *d_pixel_d_point = scale_rows(Eigen::Matrix<T, 2, 3>(d_md_d_m * d_m_d_point));
+    if (d_pixel_d_point != nullptr) *d_pixel_d_point = scale_rows(Eigen::Matrix<T, 2, 3>(md.d_point * d_m_d_point));
     if (d_pixel_d_parameters != nullptr) {
       d_pixel_d_parameters->template leftCols<kProjectionParameterCount>() =
-          scale_rows(Eigen::Matrix<T, 2, kProjectionParameterCount>(d_md_d_m * d_m_d_projection));
-      d_pixel_d_parameters->template middleCols<4>(kProjectionParameterCount) << md.x(), T(0), T(1), T(0),
-          T(0), md.y(), T(0), T(1);
-      d_pixel_d_parameters->template rightCols<kDistortionCount>() = scale_rows(d_md_d_coefficients);
+          scale_rows(Eigen::Matrix<T, 2, kProjectionParameterCount>(md.d_point * d_m_d_projection));
+      d_pixel_d_parameters->template middleCols<4>(kProjectionParameterCount) << md.value.x(), T(0), T(1), T(0),
+          T(0), md.value.y(), T(0), T(1);
+      d_pixel_d_parameters->template rightCols<kDistortionCount>() = scale_rows(md.d_coefficients);
     }
     return true;
   }

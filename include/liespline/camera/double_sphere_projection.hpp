@@ -14,13 +14,7 @@
 //   mz = (1 − α² r²) / (α √(1 − (2α − 1) r²) + 1 − α),
 //   bearing ∝ (mz ξ + √(mz² + (1 − ξ²) r²)) / (mz² + r²) · (mx, my, mz) − (0, 0, ξ).
 
-#include <array>
-#include <cmath>
-#include <string_view>
-
-#include <Eigen/Core>
-
-#include "liespline/camera/projection_denominator.hpp"
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -87,10 +81,7 @@ struct DoubleSphereProjection {
     if (!(outer >= T(0)) || !(mz_r_squared > T(0))) return false;
     const T scale = (mz * xi + sqrt(outer)) / mz_r_squared;
     const Eigen::Matrix<T, 3, 1> ray(scale * normalised.x(), scale * normalised.y(), scale * mz - xi);
-    const T norm = ray.norm();
-    if (!(norm > T(0))) return false;
-    *bearing = ray / norm;
-    return true;
+    return detail::unit_bearing(ray, bearing);
   }
 };
 

@@ -10,11 +10,7 @@
 // Domain: θ ∈ [0, π/2) (from z > 0) where θd is increasing, dθd/dθ > 0; past the first
 // turning point of the polynomial two angles would map to one radius, and those points are rejected.
 
-#include <array>
-#include <cmath>
-#include <string_view>
-
-#include <Eigen/Core>
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -24,10 +20,8 @@ struct EquidistantDistortion {
   static constexpr std::array<std::string_view, 4> kCoefficientNames{"k1", "k2", "k3", "k4"};
 
   template <class T>
-  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& k,
-                      const Eigen::Matrix<T, 2, 1>& undistorted, Eigen::Matrix<T, 2, 1>* distorted,
-                      Eigen::Matrix<T, 2, 2>* d_distorted_d_undistorted,
-                      Eigen::Matrix<T, 2, kCoefficientCount>* d_distorted_d_coefficients) {
+  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& k, const Eigen::Matrix<T, 2, 1>& undistorted,
+                      detail::DistortedPoint<T, kCoefficientCount>* distorted) {
     using std::atan;
     using std::sqrt;
     // md = g(r) m, so ∂md/∂m = g 𝟙 + (g'(r)/r) m mᵀ and ∂md/∂k_i = m θ^(2i+1)/r.
@@ -54,13 +48,13 @@ struct EquidistantDistortion {
       // g' = (dθd/dθ · dθ/dr · r − θd)/r², dθ/dr = 1/(1 + r²).
       g_slope_over_r = (slope * r / (T(1) + r_squared) - theta_d) / (r_squared * r);
     }
-    *distorted = g * undistorted;
-    *d_distorted_d_undistorted = g_slope_over_r * undistorted * undistorted.transpose();
-    (*d_distorted_d_undistorted)(0, 0) += g;
-    (*d_distorted_d_undistorted)(1, 1) += g;
+    distorted->value = g * undistorted;
+    distorted->d_point = g_slope_over_r * undistorted * undistorted.transpose();
+    distorted->d_point(0, 0) += g;
+    distorted->d_point(1, 1) += g;
     T theta_power_over_r = theta_over_r * theta_squared;  // θ³/r
     for (int i = 0; i < kCoefficientCount; ++i) {
-      d_distorted_d_coefficients->col(i) = theta_power_over_r * undistorted;
+      distorted->d_coefficients.col(i) = theta_power_over_r * undistorted;
       theta_power_over_r *= theta_squared;
     }
     return slope > T(0);

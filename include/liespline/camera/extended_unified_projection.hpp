@@ -11,13 +11,7 @@
 //
 //   mz = (1 − β α² r²) / (α √(1 − (2α − 1) β r²) + 1 − α),   bearing = (mx, my, mz)/‖·‖.
 
-#include <array>
-#include <cmath>
-#include <string_view>
-
-#include <Eigen/Core>
-
-#include "liespline/camera/projection_denominator.hpp"
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -68,8 +62,7 @@ struct ExtendedUnifiedProjection {
     if (!(mz_denominator > T(0))) return false;
     const T mz = (T(1) - beta * alpha * alpha * r_squared) / mz_denominator;
     const Eigen::Matrix<T, 3, 1> ray(normalised.x(), normalised.y(), mz);
-    *bearing = ray / ray.norm();
-    return true;
+    return detail::unit_bearing(ray, bearing);
   }
 };
 

@@ -1,10 +1,7 @@
 #pragma once
 // Kalibr's distortion_model "none": the identity on the normalised image plane, no coefficients.
 
-#include <array>
-#include <string_view>
-
-#include <Eigen/Core>
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -14,12 +11,10 @@ struct NoDistortion {
   static constexpr std::array<std::string_view, 0> kCoefficientNames{};
 
   template <class T>
-  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& /*coefficients*/,
-                      const Eigen::Matrix<T, 2, 1>& undistorted, Eigen::Matrix<T, 2, 1>* distorted,
-                      Eigen::Matrix<T, 2, 2>* d_distorted_d_undistorted,
-                      Eigen::Matrix<T, 2, kCoefficientCount>* /*d_distorted_d_coefficients*/) {
-    *distorted = undistorted;
-    d_distorted_d_undistorted->setIdentity();
+  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& /*coefficients*/, const Eigen::Matrix<T, 2, 1>& undistorted,
+                      detail::DistortedPoint<T, kCoefficientCount>* distorted) {
+    distorted->value = undistorted;
+    distorted->d_point.setIdentity();
     return true;
   }
 };

@@ -13,13 +13,7 @@
 //
 // which needs 1 + (1 − ξ²) r² ≥ 0, i.e. r² ≤ 1/(ξ² − 1) for ξ > 1.
 
-#include <array>
-#include <cmath>
-#include <string_view>
-
-#include <Eigen/Core>
-
-#include "liespline/camera/projection_denominator.hpp"
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -59,8 +53,7 @@ struct OmniProjection {
     const T scale = (xi + sqrt(radicand)) / (T(1) + r_squared);
     const Eigen::Matrix<T, 3, 1> ray(scale * normalised.x(), scale * normalised.y(), scale - xi);
     // On the unit sphere analytically; normalised again against rounding.
-    *bearing = ray / ray.norm();
-    return true;
+    return detail::unit_bearing(ray, bearing);
   }
 };
 

@@ -4,13 +4,7 @@
 // Domain: z > 0, the half-space in front of the camera. Unprojection: the bearing (mx, my, 1)/‖·‖,
 // defined for every normalised point.
 
-#include <array>
-#include <cmath>
-#include <string_view>
-
-#include <Eigen/Core>
-
-#include "liespline/camera/projection_denominator.hpp"
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -33,8 +27,7 @@ struct PinholeProjection {
   static bool unproject(const Eigen::Matrix<T, kParameterCount, 1>& /*parameters*/,
                         const Eigen::Matrix<T, 2, 1>& normalised, Eigen::Matrix<T, 3, 1>* bearing) {
     const Eigen::Matrix<T, 3, 1> ray(normalised.x(), normalised.y(), T(1));
-    *bearing = ray / ray.norm();
-    return true;
+    return detail::unit_bearing(ray, bearing);
   }
 };
 

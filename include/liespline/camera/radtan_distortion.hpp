@@ -9,10 +9,7 @@
 // Domain: where the map is locally invertible, det(∂md/∂m) > 0. Beyond the first fold (strong
 // barrel distortion far off axis) two points would map to one pixel; those points are rejected.
 
-#include <array>
-#include <string_view>
-
-#include <Eigen/Core>
+#include "liespline/camera/model_pieces.hpp"
 
 namespace liespline {
 
@@ -22,10 +19,8 @@ struct RadialTangentialDistortion {
   static constexpr std::array<std::string_view, 4> kCoefficientNames{"k1", "k2", "r1", "r2"};
 
   template <class T>
-  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& coefficients,
-                      const Eigen::Matrix<T, 2, 1>& undistorted, Eigen::Matrix<T, 2, 1>* distorted,
-                      Eigen::Matrix<T, 2, 2>* d_distorted_d_undistorted,
-                      Eigen::Matrix<T, 2, kCoefficientCount>* d_distorted_d_coefficients) {
+  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& coefficients, const Eigen::Matrix<T, 2, 1>& undistorted,
+                      detail::DistortedPoint<T, kCoefficientCount>* distorted) {
     const T& k1 = coefficients(0);
     const T& k2 = coefficients(1);
     const T& r1 = coefficients(2);
@@ -35,17 +30,17 @@ struct RadialTangentialDistortion {
     const T mx_my = mx * my;
     const T r_squared = mx * mx + my * my;
     const T radial = T(1) + k1 * r_squared + k2 * r_squared * r_squared;
-    (*distorted) << mx * radial + T(2) * r1 * mx_my + r2 * (r_squared + T(2) * mx * mx),
+    distorted->value << mx * radial + T(2) * r1 * mx_my + r2 * (r_squared + T(2) * mx * mx),
         my * radial + r1 * (r_squared + T(2) * my * my) + T(2) * r2 * mx_my;
     // ∂radial/∂m = radial_slope · m.
     const T radial_slope = T(2) * k1 + T(4) * k2 * r_squared;
     const T cross = radial_slope * mx_my + T(2) * r1 * mx + T(2) * r2 * my;
-    (*d_distorted_d_undistorted) << radial + radial_slope * mx * mx + T(2) * r1 * my + T(6) * r2 * mx, cross,
+    distorted->d_point << radial + radial_slope * mx * mx + T(2) * r1 * my + T(6) * r2 * mx, cross,
         cross, radial + radial_slope * my * my + T(6) * r1 * my + T(2) * r2 * mx;
-    (*d_distorted_d_coefficients) << mx * r_squared, mx * r_squared * r_squared, T(2) * mx_my,
+    distorted->d_coefficients << mx * r_squared, mx * r_squared * r_squared, T(2) * mx_my,
         r_squared + T(2) * mx * mx,
         my * r_squared, my * r_squared * r_squared, r_squared + T(2) * my * my, T(2) * mx_my;
-    return d_distorted_d_undistorted->determinant() > T(0);
+    return distorted->d_point.determinant() > T(0);
   }
 };
 
