@@ -1,6 +1,6 @@
 # Compiled layers on top of the header-only core (I/O, Ceres) are added here.
 
-# ---- io: spline files (JSON), TUM/EuRoC/named-column CSV and sensor.yaml; nlohmann_json and yaml-cpp stay private ----
+# ---- io: spline files (JSON), TUM/EuRoC/named-column CSV, sensor.yaml and Kalibr camchain.yaml; nlohmann_json and yaml-cpp stay private ----
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 # yaml-cpp 0.8 exports yaml-cpp::yaml-cpp, 0.7 (Debian 12) the plain yaml-cpp target.
@@ -11,7 +11,7 @@ else()
 endif()
 add_library(liespline_io STATIC io/spline_description.cpp
   io/text_parsing.cpp io/timed_rows.cpp io/tum.cpp io/euroc.cpp io/csv_columns.cpp io/csv_poses.cpp io/csv_imu.cpp
-  io/imu_noise.cpp)
+  io/imu_noise.cpp io/yaml_document.cpp io/kalibr_camchain.cpp)
 add_library(liespline::io ALIAS liespline_io)
 set_target_properties(liespline_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(liespline_io PUBLIC liespline::core PRIVATE nlohmann_json::nlohmann_json ${liespline_yaml_cpp})
