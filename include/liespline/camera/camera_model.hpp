@@ -33,13 +33,13 @@ namespace detail {
 /// (where its Jacobian is invertible); failure to converge in kMaxIterations is reported as false.
 /// One more step after convergence carries the derivatives of a ceres::Jet through the solution.
 template <class Distortion, class T>
-bool undistort(const Eigen::Matrix<T, Distortion::kCoefficientCount, 1>& coefficients,
+bool undistort(const typename Distortion::template Parameters<T>& coefficients,
                const Eigen::Matrix<T, 2, 1>& distorted, Eigen::Matrix<T, 2, 1>* undistorted) {
   constexpr int kMaxIterations = 30;
   // Relative to |md| + 1: a few ulps of the normalised coordinates, far below 1e-9 px at any focal length.
   const T tolerance = T(1e-15) * (T(1) + distorted.norm());
   Eigen::Matrix<T, 2, 1> m = distorted;
-  DistortedPoint<T, Distortion::kCoefficientCount> md;
+  typename Distortion::template Distorted<T> md;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     if (!Distortion::distort(coefficients, m, &md)) return false;
     const Eigen::Matrix<T, 2, 1> residual = md.value - distorted;
@@ -62,7 +62,7 @@ struct CameraModel {
   using Distortion = Distortion_;
   static constexpr int kProjectionParameterCount = Projection::kParameterCount;
   static constexpr int kIntrinsicCount = kProjectionParameterCount + 4;
-  static constexpr int kDistortionCount = Distortion::kCoefficientCount;
+  static constexpr int kDistortionCount = Distortion::kParameterCount;
   static constexpr int kParameterCount = kIntrinsicCount + kDistortionCount;
   static constexpr std::string_view kCameraModel = Projection::kName;
   static constexpr std::string_view kDistortionModel = Distortion::kName;
@@ -72,7 +72,7 @@ struct CameraModel {
     constexpr std::string_view kAffineNames[4] = {"fu", "fv", "pu", "pv"};
     if (i < kProjectionParameterCount) return Projection::kParameterNames[std::size_t(i)];
     if (i < kIntrinsicCount) return kAffineNames[i - kProjectionParameterCount];
-    return Distortion::kCoefficientNames[std::size_t(i - kIntrinsicCount)];
+    return Distortion::kParameterNames[std::size_t(i - kIntrinsicCount)];
   }
 
   template <class T>
@@ -86,19 +86,19 @@ struct CameraModel {
                       Eigen::Matrix<T, 2, kParameterCount>* d_pixel_d_parameters = nullptr) {
     const T& fu = parameters(kProjectionParameterCount);
     const T& fv = parameters(kProjectionParameterCount + 1);
-    if (!(fu > T(0)) || !(fv > T(0))) return false;
-    const Eigen::Matrix<T, kProjectionParameterCount, 1> projection_parameters =
+    const typename Projection::template Parameters<T> projection_parameters =
         parameters.template head<kProjectionParameterCount>();
-    const Eigen::Matrix<T, kDistortionCount, 1> coefficients = parameters.template tail<kDistortionCount>();
+    if (!(fu > T(0)) || !(fv > T(0)) || !Projection::parameters_valid(projection_parameters)) return false;
+    const typename Distortion::template Parameters<T> coefficients = parameters.template tail<kDistortionCount>();
 
-    detail::ProjectionDenominator<T, kProjectionParameterCount> den;
+    typename Projection::template Denominator<T> den;
     if (!Projection::denominator(projection_parameters, point_in_camera, &den)) return false;
     Eigen::Matrix<T, 2, 1> m;
     Eigen::Matrix<T, 2, 3> d_m_d_point;
     Eigen::Matrix<T, 2, kProjectionParameterCount> d_m_d_projection;
     detail::normalised_point_from_denominator(point_in_camera, den, &m, &d_m_d_point, &d_m_d_projection);
 
-    detail::DistortedPoint<T, kDistortionCount> md;
+    typename Distortion::template Distorted<T> md;
     if (!Distortion::distort(coefficients, m, &md)) return false;
 
     const Eigen::Matrix<T, 2, 1> result(fu * md.value.x() + parameters(kProjectionParameterCount + 2),
@@ -129,7 +129,9 @@ struct CameraModel {
                         Eigen::Matrix<T, 3, 1>* bearing) {
     const T& fu = parameters(kProjectionParameterCount);
     const T& fv = parameters(kProjectionParameterCount + 1);
-    if (!(fu > T(0)) || !(fv > T(0))) return false;
+    const typename Projection::template Parameters<T> projection_parameters =
+        parameters.template head<kProjectionParameterCount>();
+    if (!(fu > T(0)) || !(fv > T(0)) || !Projection::parameters_valid(projection_parameters)) return false;
     const Eigen::Matrix<T, 2, 1> md((pixel.x() - parameters(kProjectionParameterCount + 2)) / fu,
                                     (pixel.y() - parameters(kProjectionParameterCount + 3)) / fv);
     if (!detail::all_finite(md)) return false;
@@ -137,15 +139,13 @@ struct CameraModel {
     if constexpr (kDistortionCount == 0) {
       m = md;
     } else {
-      if (!detail::undistort<Distortion>(Eigen::Matrix<T, kDistortionCount, 1>(parameters.template tail<kDistortionCount>()),
-                                         md, &m)) {
+      if (!detail::undistort<Distortion>(
+              typename Distortion::template Parameters<T>(parameters.template tail<kDistortionCount>()), md, &m)) {
         return false;
       }
     }
     Eigen::Matrix<T, 3, 1> result;
-    if (!Projection::unproject(Eigen::Matrix<T, kProjectionParameterCount, 1>(
-                                   parameters.template head<kProjectionParameterCount>()),
-                               m, &result) ||
+    if (!Projection::unproject(projection_parameters, m, &result) ||
         !detail::all_finite(result)) {
       return false;
     }

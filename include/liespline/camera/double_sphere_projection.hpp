@@ -18,23 +18,17 @@
 
 namespace liespline {
 
-struct DoubleSphereProjection {
-  static constexpr int kParameterCount = 2;
-  static constexpr std::string_view kName = "ds";
-  static constexpr std::array<std::string_view, 2> kParameterNames{"xi", "alpha"};
-
+struct DoubleSphereProjection : detail::Piece<"ds", "xi", "alpha"> {
   template <class T>
-  static bool parameters_valid(const T& xi, const T& alpha) {
-    return alpha >= T(0) && alpha <= T(1) && xi >= T(-1) && xi <= T(1);
+  static bool parameters_valid(const Parameters<T>& xi_alpha) {
+    return xi_alpha(1) >= T(0) && xi_alpha(1) <= T(1) && xi_alpha(0) >= T(-1) && xi_alpha(0) <= T(1);
   }
 
   template <class T>
-  static bool denominator(const Eigen::Matrix<T, kParameterCount, 1>& parameters,
-                          const Eigen::Matrix<T, 3, 1>& point, detail::ProjectionDenominator<T, kParameterCount>* den) {
+  static bool denominator(const Parameters<T>& xi_alpha, const detail::Vector3<T>& point, Denominator<T>* den) {
     using std::sqrt;
-    const T& xi = parameters(0);
-    const T& alpha = parameters(1);
-    if (!parameters_valid(xi, alpha)) return false;
+    const T& xi = xi_alpha(0);
+    const T& alpha = xi_alpha(1);
     const T d1_squared = point.squaredNorm();
     if (!(d1_squared > T(0))) return false;
     const T d1 = sqrt(d1_squared);
@@ -63,12 +57,11 @@ struct DoubleSphereProjection {
   }
 
   template <class T>
-  static bool unproject(const Eigen::Matrix<T, kParameterCount, 1>& parameters,
-                        const Eigen::Matrix<T, 2, 1>& normalised, Eigen::Matrix<T, 3, 1>* bearing) {
+  static bool unproject(const Parameters<T>& xi_alpha, const detail::Vector2<T>& normalised,
+                        detail::Vector3<T>* bearing) {
     using std::sqrt;
-    const T& xi = parameters(0);
-    const T& alpha = parameters(1);
-    if (!parameters_valid(xi, alpha)) return false;
+    const T& xi = xi_alpha(0);
+    const T& alpha = xi_alpha(1);
     const T r_squared = normalised.squaredNorm();
     const T inner = T(1) - (T(2) * alpha - T(1)) * r_squared;
     if (!(inner >= T(0))) return false;
@@ -80,8 +73,8 @@ struct DoubleSphereProjection {
     const T mz_r_squared = mz * mz + r_squared;
     if (!(outer >= T(0)) || !(mz_r_squared > T(0))) return false;
     const T scale = (mz * xi + sqrt(outer)) / mz_r_squared;
-    const Eigen::Matrix<T, 3, 1> ray(scale * normalised.x(), scale * normalised.y(), scale * mz - xi);
-    return detail::unit_bearing(ray, bearing);
+    return detail::unit_bearing(detail::Vector3<T>(scale * normalised.x(), scale * normalised.y(), scale * mz - xi),
+                                bearing);
   }
 };
 

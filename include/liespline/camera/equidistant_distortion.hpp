@@ -14,14 +14,9 @@
 
 namespace liespline {
 
-struct EquidistantDistortion {
-  static constexpr int kCoefficientCount = 4;
-  static constexpr std::string_view kName = "equidistant";
-  static constexpr std::array<std::string_view, 4> kCoefficientNames{"k1", "k2", "k3", "k4"};
-
+struct EquidistantDistortion : detail::Piece<"equidistant", "k1", "k2", "k3", "k4"> {
   template <class T>
-  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& k, const Eigen::Matrix<T, 2, 1>& undistorted,
-                      detail::DistortedPoint<T, kCoefficientCount>* distorted) {
+  static bool distort(const Parameters<T>& k, const detail::Vector2<T>& undistorted, Distorted<T>* distorted) {
     using std::atan;
     using std::sqrt;
     // md = g(r) m, so ∂md/∂m = g 𝟙 + (g'(r)/r) m mᵀ and ∂md/∂k_i = m θ^(2i+1)/r.
@@ -53,7 +48,7 @@ struct EquidistantDistortion {
     distorted->d_point(0, 0) += g;
     distorted->d_point(1, 1) += g;
     T theta_power_over_r = theta_over_r * theta_squared;  // θ³/r
-    for (int i = 0; i < kCoefficientCount; ++i) {
+    for (int i = 0; i < kParameterCount; ++i) {
       distorted->d_coefficients.col(i) = theta_power_over_r * undistorted;
       theta_power_over_r *= theta_squared;
     }

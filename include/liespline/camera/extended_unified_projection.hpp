@@ -15,54 +15,44 @@
 
 namespace liespline {
 
-struct ExtendedUnifiedProjection {
-  static constexpr int kParameterCount = 2;
-  static constexpr std::string_view kName = "eucm";
-  static constexpr std::array<std::string_view, 2> kParameterNames{"alpha", "beta"};
-
+struct ExtendedUnifiedProjection : detail::Piece<"eucm", "alpha", "beta"> {
   template <class T>
-  static bool parameters_valid(const T& alpha, const T& beta) {
-    return alpha >= T(0) && alpha <= T(1) && beta > T(0);
+  static bool parameters_valid(const Parameters<T>& alpha_beta) {
+    return alpha_beta(0) >= T(0) && alpha_beta(0) <= T(1) && alpha_beta(1) > T(0);
   }
 
   template <class T>
-  static bool denominator(const Eigen::Matrix<T, kParameterCount, 1>& parameters,
-                          const Eigen::Matrix<T, 3, 1>& point, detail::ProjectionDenominator<T, kParameterCount>* den) {
-    using std::sqrt;
-    const T& alpha = parameters(0);
-    const T& beta = parameters(1);
-    if (!parameters_valid(alpha, beta)) return false;
+  static bool denominator(const Parameters<T>& alpha_beta, const detail::Vector3<T>& point, Denominator<T>* den) {
+    const T& alpha = alpha_beta(0);
     const T rho_squared = point.x() * point.x() + point.y() * point.y();
-    const T d_squared = beta * rho_squared + point.z() * point.z();
+    const T d_squared = alpha_beta(1) * rho_squared + point.z() * point.z();
     if (!(d_squared > T(0))) return false;
+    using std::sqrt;
     const T d = sqrt(d_squared);
     if (!(point.z() > -detail::unified_domain_constant(alpha) * d)) return false;
     den->value = alpha * d + (T(1) - alpha) * point.z();
     if (!(den->value > T(0))) return false;
     // ∂d/∂p = (β x, β y, z)/d.
     const T alpha_over_d = alpha / d;
-    den->d_point << alpha_over_d * beta * point.x(), alpha_over_d * beta * point.y(),
+    den->d_point << alpha_over_d * alpha_beta(1) * point.x(), alpha_over_d * alpha_beta(1) * point.y(),
         alpha_over_d * point.z() + (T(1) - alpha);
     den->d_parameters << d - point.z(), alpha_over_d * rho_squared / T(2);
     return true;
   }
 
   template <class T>
-  static bool unproject(const Eigen::Matrix<T, kParameterCount, 1>& parameters,
-                        const Eigen::Matrix<T, 2, 1>& normalised, Eigen::Matrix<T, 3, 1>* bearing) {
-    using std::sqrt;
-    const T& alpha = parameters(0);
-    const T& beta = parameters(1);
-    if (!parameters_valid(alpha, beta)) return false;
-    const T r_squared = normalised.squaredNorm();
-    const T inner = T(1) - (T(2) * alpha - T(1)) * beta * r_squared;
+  static bool unproject(const Parameters<T>& alpha_beta, const detail::Vector2<T>& normalised,
+                        detail::Vector3<T>* bearing) {
+    const T& alpha = alpha_beta(0);
+    const T beta_r_squared = alpha_beta(1) * normalised.squaredNorm();
+    const T inner = T(1) - (T(2) * alpha - T(1)) * beta_r_squared;
     if (!(inner >= T(0))) return false;
+    using std::sqrt;
     // Zero only for α = 1 on the domain's edge, where mz is 0/0.
     const T mz_denominator = alpha * sqrt(inner) + T(1) - alpha;
     if (!(mz_denominator > T(0))) return false;
-    const T mz = (T(1) - beta * alpha * alpha * r_squared) / mz_denominator;
-    const Eigen::Matrix<T, 3, 1> ray(normalised.x(), normalised.y(), mz);
-    return detail::unit_bearing(ray, bearing);
+    const T mz = (T(1) - alpha * alpha * beta_r_squared) / mz_denominator;
+    return detail::unit_bearing(detail::Vector3<T>(normalised.x(), normalised.y(), mz), bearing);
   }
 };
 

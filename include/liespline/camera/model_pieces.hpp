@@ -8,24 +8,31 @@
 //
 // with a model-specific denominator den > 0 on the model's domain (θ = the projection's own
 // parameters, e.g. ξ, α). A projection therefore only provides den and its gradients; the
-// quotient rule below, shared by all, turns them into ∂m/∂p and ∂m/∂θ. A projection is a struct
-// with kParameterCount, kName (Kalibr's camera_model), kParameterNames and
-//   template <class T> static bool denominator(parameters, point, ProjectionDenominator<T, P>*);
-//   template <class T> static bool unproject(parameters, normalised point, Vector3 bearing*);
+// quotient rule below, shared by all, turns them into ∂m/∂p and ∂m/∂θ. A projection derives from
+// Piece<"name", "parameter", ...> (Kalibr's camera_model and intrinsics names) and has
+//   template <class T> static bool parameters_valid(parameters);
+//   template <class T> static bool denominator(parameters, point, Denominator<T>*);
+//   template <class T> static bool unproject(parameters, normalised point, Vector3<T>* bearing);
 //
 // Distortions (none, radtan, equidistant) map m to the distorted point md on the same plane. A
-// distortion is a struct with kCoefficientCount, kName (Kalibr's distortion_model),
-// kCoefficientNames and
-//   template <class T> static bool distort(coefficients, m, DistortedPoint<T, C>*);
+// distortion derives from Piece<"name", "coefficient", ...> (Kalibr's distortion_model and
+// coefficient names) and has
+//   template <class T> static bool distort(coefficients, m, Distorted<T>*);
 // Each returns false outside its domain.
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <string_view>
 
 #include <Eigen/Core>
 
 namespace liespline::detail {
+
+template <class T>
+using Vector2 = Eigen::Matrix<T, 2, 1>;
+template <class T>
+using Vector3 = Eigen::Matrix<T, 3, 1>;
 
 /// den(p, θ) and its gradients with respect to the point and to the projection's parameters.
 template <class T, int ParameterCount>
@@ -59,6 +66,32 @@ void normalised_point_from_denominator(const Eigen::Matrix<T, 3, 1>& point,
   *d_normalised_d_point = d_point * inverse;
   *d_normalised_d_parameters = -(*normalised) * den.d_parameters * inverse;
 }
+
+/// A name as a template argument (C++20 class-type non-type template parameter).
+template <std::size_t Size>
+struct FixedName {
+  char text[Size]{};
+  constexpr FixedName(const char (&name)[Size]) {  // NOLINT: implicit, so that "radtan" converts
+    for (std::size_t i = 0; i < Size; ++i) text[i] = name[i];
+  }
+  constexpr std::string_view view() const { return {text, Size - 1}; }
+};
+
+/// What every piece declares: its Kalibr name and its parameters' names in Kalibr's order, the
+/// parameter count they imply, and the fixed-size types of its interface.
+template <FixedName Name, FixedName... ParameterNames>
+struct Piece {
+  static constexpr std::string_view kName = Name.view();
+  static constexpr int kParameterCount = int(sizeof...(ParameterNames));
+  static constexpr std::array<std::string_view, sizeof...(ParameterNames)> kParameterNames{ParameterNames.view()...};
+
+  template <class T>
+  using Parameters = Eigen::Matrix<T, kParameterCount, 1>;
+  template <class T>
+  using Denominator = ProjectionDenominator<T, kParameterCount>;
+  template <class T>
+  using Distorted = DistortedPoint<T, kParameterCount>;
+};
 
 /// The constant of the unified-model domains (Usenko et al. 2018, eq. (43) and after):
 /// w = α/(1 − α) for α ≤ ½ and (1 − α)/α otherwise. For α > ½ the bound is tighter than den > 0,

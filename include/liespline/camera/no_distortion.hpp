@@ -5,14 +5,9 @@
 
 namespace liespline {
 
-struct NoDistortion {
-  static constexpr int kCoefficientCount = 0;
-  static constexpr std::string_view kName = "none";
-  static constexpr std::array<std::string_view, 0> kCoefficientNames{};
-
+struct NoDistortion : detail::Piece<"none"> {
   template <class T>
-  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& /*coefficients*/, const Eigen::Matrix<T, 2, 1>& undistorted,
-                      detail::DistortedPoint<T, kCoefficientCount>* distorted) {
+  static bool distort(const Parameters<T>& /*coefficients*/, const detail::Vector2<T>& undistorted, Distorted<T>* distorted) {
     distorted->value = undistorted;
     distorted->d_point.setIdentity();
     return true;

@@ -17,17 +17,16 @@
 
 namespace liespline {
 
-struct OmniProjection {
-  static constexpr int kParameterCount = 1;
-  static constexpr std::string_view kName = "omni";
-  static constexpr std::array<std::string_view, 1> kParameterNames{"xi"};
+struct OmniProjection : detail::Piece<"omni", "xi"> {
+  template <class T>
+  static bool parameters_valid(const Parameters<T>& parameters) {
+    return parameters(0) >= T(0);
+  }
 
   template <class T>
-  static bool denominator(const Eigen::Matrix<T, kParameterCount, 1>& parameters,
-                          const Eigen::Matrix<T, 3, 1>& point, detail::ProjectionDenominator<T, kParameterCount>* den) {
+  static bool denominator(const Parameters<T>& parameters, const detail::Vector3<T>& point, Denominator<T>* den) {
     using std::sqrt;
     const T& xi = parameters(0);
-    if (!(xi >= T(0))) return false;
     const T d_squared = point.squaredNorm();
     if (!(d_squared > T(0))) return false;
     const T d = sqrt(d_squared);
@@ -42,18 +41,17 @@ struct OmniProjection {
   }
 
   template <class T>
-  static bool unproject(const Eigen::Matrix<T, kParameterCount, 1>& parameters,
-                        const Eigen::Matrix<T, 2, 1>& normalised, Eigen::Matrix<T, 3, 1>* bearing) {
-    using std::sqrt;
-    const T& xi = parameters(0);
-    if (!(xi >= T(0))) return false;
+  static bool unproject(const Parameters<T>& parameters, const detail::Vector2<T>& normalised,
+                        detail::Vector3<T>* bearing) {
     const T r_squared = normalised.squaredNorm();
-    const T radicand = T(1) + (T(1) - xi * xi) * r_squared;
+    const T xi_squared = parameters(0) * parameters(0);
+    const T radicand = T(1) + (T(1) - xi_squared) * r_squared;
     if (!(radicand >= T(0))) return false;
-    const T scale = (xi + sqrt(radicand)) / (T(1) + r_squared);
-    const Eigen::Matrix<T, 3, 1> ray(scale * normalised.x(), scale * normalised.y(), scale - xi);
+    using std::sqrt;
+    const T scale = (parameters(0) + sqrt(radicand)) / (T(1) + r_squared);
     // On the unit sphere analytically; normalised again against rounding.
-    return detail::unit_bearing(ray, bearing);
+    return detail::unit_bearing(
+        detail::Vector3<T>(scale * normalised.x(), scale * normalised.y(), scale - parameters(0)), bearing);
   }
 };
 

@@ -8,15 +8,15 @@
 
 namespace liespline {
 
-struct PinholeProjection {
-  static constexpr int kParameterCount = 0;
-  static constexpr std::string_view kName = "pinhole";
-  static constexpr std::array<std::string_view, 0> kParameterNames{};
+struct PinholeProjection : detail::Piece<"pinhole"> {
+  template <class T>
+  static bool parameters_valid(const Parameters<T>& /*parameters*/) {
+    return true;
+  }
 
   /// den = z; false behind the camera (z ≤ 0).
   template <class T>
-  static bool denominator(const Eigen::Matrix<T, kParameterCount, 1>& /*parameters*/,
-                          const Eigen::Matrix<T, 3, 1>& point, detail::ProjectionDenominator<T, kParameterCount>* den) {
+  static bool denominator(const Parameters<T>& /*parameters*/, const detail::Vector3<T>& point, Denominator<T>* den) {
     if (!(point.z() > T(0))) return false;
     den->value = point.z();
     den->d_point << T(0), T(0), T(1);
@@ -24,10 +24,9 @@ struct PinholeProjection {
   }
 
   template <class T>
-  static bool unproject(const Eigen::Matrix<T, kParameterCount, 1>& /*parameters*/,
-                        const Eigen::Matrix<T, 2, 1>& normalised, Eigen::Matrix<T, 3, 1>* bearing) {
-    const Eigen::Matrix<T, 3, 1> ray(normalised.x(), normalised.y(), T(1));
-    return detail::unit_bearing(ray, bearing);
+  static bool unproject(const Parameters<T>& /*parameters*/, const detail::Vector2<T>& normalised,
+                        detail::Vector3<T>* bearing) {
+    return detail::unit_bearing(detail::Vector3<T>(normalised.x(), normalised.y(), T(1)), bearing);
   }
 };
 

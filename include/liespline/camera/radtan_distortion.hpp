@@ -13,14 +13,9 @@
 
 namespace liespline {
 
-struct RadialTangentialDistortion {
-  static constexpr int kCoefficientCount = 4;
-  static constexpr std::string_view kName = "radtan";
-  static constexpr std::array<std::string_view, 4> kCoefficientNames{"k1", "k2", "r1", "r2"};
-
+struct RadialTangentialDistortion : detail::Piece<"radtan", "k1", "k2", "r1", "r2"> {
   template <class T>
-  static bool distort(const Eigen::Matrix<T, kCoefficientCount, 1>& coefficients, const Eigen::Matrix<T, 2, 1>& undistorted,
-                      detail::DistortedPoint<T, kCoefficientCount>* distorted) {
+  static bool distort(const Parameters<T>& coefficients, const detail::Vector2<T>& undistorted, Distorted<T>* distorted) {
     const T& k1 = coefficients(0);
     const T& k2 = coefficients(1);
     const T& r1 = coefficients(2);
