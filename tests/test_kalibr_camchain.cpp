@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -110,6 +111,9 @@ class KalibrCamchainTest : public ::testing::Test {
     return out.str();
   }
 
+  // Writes `chain`, reads it back (the same values, bit for bit) and writes that again (the same text).
+  void expect_exact_round_trip(const KalibrCamchain& chain) const;
+
   fs::path dir_;
 };
 
@@ -124,18 +128,22 @@ void expect_identical(const KalibrCamchain& a, const KalibrCamchain& b) {
   ASSERT_EQ(a.cameras.size(), b.cameras.size());
   for (std::size_t i = 0; i < a.cameras.size(); ++i) {
     SCOPED_TRACE("cam" + std::to_string(i));
-    const KalibrCamera& x = a.cameras[i];
-    const KalibrCamera& y = b.cameras[i];
-    EXPECT_EQ(x.intrinsics.kind, y.intrinsics.kind);
-    EXPECT_EQ(x.intrinsics.parameters, y.intrinsics.parameters);  // == on doubles: bit for bit here (no NaN)
-    EXPECT_EQ(x.intrinsics.width, y.intrinsics.width);
-    EXPECT_EQ(x.intrinsics.height, y.intrinsics.height);
-    EXPECT_EQ(x.rostopic, y.rostopic);
-    EXPECT_EQ(x.cam_overlaps, y.cam_overlaps);
-    EXPECT_EQ(x.timeshift_cam_imu_ns, y.timeshift_cam_imu_ns);
-    expect_transforms_identical(x.T_cam_imu, y.T_cam_imu);
-    expect_transforms_identical(x.T_cn_cnm1, y.T_cn_cnm1);
+    // == on doubles is bit for bit here (no NaN can be read).
+    const auto fields = [](const KalibrCamera& c) {
+      return std::tie(c.intrinsics.kind, c.intrinsics.parameters, c.intrinsics.width, c.intrinsics.height, c.rostopic,
+                      c.cam_overlaps, c.timeshift_cam_imu_ns);
+    };
+    EXPECT_TRUE(fields(a.cameras[i]) == fields(b.cameras[i]));
+    expect_transforms_identical(a.cameras[i].T_cam_imu, b.cameras[i].T_cam_imu);
+    expect_transforms_identical(a.cameras[i].T_cn_cnm1, b.cameras[i].T_cn_cnm1);
   }
+}
+
+void KalibrCamchainTest::expect_exact_round_trip(const KalibrCamchain& chain) const {
+  const std::string first = write_chain("written.yaml", chain);
+  const KalibrCamchain again = read_kalibr_camchain(dir_ / "written.yaml");
+  expect_identical(chain, again);
+  EXPECT_EQ(write_chain("written_again.yaml", again), first);
 }
 
 TEST_F(KalibrCamchainTest, TumViDoubleSphereStereoRoundTripsExactly) {
@@ -158,10 +166,7 @@ TEST_F(KalibrCamchainTest, TumViDoubleSphereStereoRoundTripsExactly) {
   ASSERT_TRUE(chain.cameras[1].T_cn_cnm1.has_value());
   EXPECT_LT((chain.cameras[1].T_cn_cnm1->matrix - kTumCam1Imu * kTumCam0Imu.inverse()).cwiseAbs().maxCoeff(), 1e-15);
 
-  const std::string first = write_chain("written.yaml", chain);
-  const KalibrCamchain again = read_kalibr_camchain(dir_ / "written.yaml");
-  expect_identical(chain, again);
-  EXPECT_EQ(write_chain("written_again.yaml", again), first);
+  expect_exact_round_trip(chain);
 }
 
 TEST_F(KalibrCamchainTest, EurocPinholeRadtanRoundTripsExactly) {
@@ -178,10 +183,7 @@ TEST_F(KalibrCamchainTest, EurocPinholeRadtanRoundTripsExactly) {
   ASSERT_TRUE(chain.cameras[0].intrinsics.project(Eigen::Vector3d(0, 0, 1), &pixel));
   EXPECT_EQ(pixel, Eigen::Vector2d(367.215, 248.375));
 
-  const std::string first = write_chain("written.yaml", chain);
-  const KalibrCamchain again = read_kalibr_camchain(dir_ / "written.yaml");
-  expect_identical(chain, again);
-  EXPECT_EQ(write_chain("written_again.yaml", again), first);
+  expect_exact_round_trip(chain);
 }
 
 TEST_F(KalibrCamchainTest, ImuCamChainHasTheCalibrationAndTheStereoTransform) {
@@ -230,6 +232,11 @@ TEST_F(KalibrCamchainTest, MalformedChainsNameTheCameraAndTheKey) {
   const std::string euroc = euroc_camchain();
   const std::string tum = tum_vi_camchain();
   const std::string cam1_intrinsics = "  intrinsics: [457.587, 456.134, 379.999, 255.238]\n";
+  const auto euroc_resolution = [&](const std::string& value) {
+    return replaced(euroc, "resolution: [752, 480]", "resolution: " + value);
+  };
+  // The EuRoC chain with a T_cam_imu of these rows appended to cam1.
+  const auto euroc_cam1_imu = [&](const auto&... rows) { return euroc + "  T_cam_imu:\n" + ((std::string("  - ") + rows + "\n") + ...); };
   const std::vector<BadInput> cases = {
       {"missing key", replaced(euroc, cam1_intrinsics, ""), {"cam1: missing key 'intrinsics'"}},
       {"missing resolution", replaced(euroc, "  resolution: [752, 480]\n", ""), {"cam0: missing key 'resolution'"}},
@@ -248,23 +255,18 @@ TEST_F(KalibrCamchainTest, MalformedChainsNameTheCameraAndTheKey) {
       {"not finite", replaced(euroc, "379.999", "nan"), {"cam1: intrinsics[2] (pu)", "not finite"}},
       {"YAML's nan", replaced(euroc, "379.999", ".nan"), {"cam1: intrinsics[2] (pu)", "'.nan'"}},
       {"not a number", replaced(euroc, "0.07395907", "abc"), {"cam0: distortion_coeffs[1] (k2)"}},
-      {"zero width", replaced(euroc, "resolution: [752, 480]", "resolution: [0, 480]"),
-       {"cam0: resolution width = 0 must be a whole number in [1, "}},
-      {"negative height", replaced(euroc, "resolution: [752, 480]", "resolution: [752, -480]"),
-       {"cam0: resolution height = -480"}},
-      {"fractional width", replaced(euroc, "resolution: [752, 480]", "resolution: [752.5, 480]"),
-       {"cam0: resolution width = 752.5"}},
-      {"resolution of one value", replaced(euroc, "resolution: [752, 480]", "resolution: [752]"),
-       {"cam0: resolution must be [width, height]"}},
+      {"zero width", euroc_resolution("[0, 480]"), {"cam0: resolution width = 0 must be a whole number in [1, "}},
+      {"negative height", euroc_resolution("[752, -480]"), {"cam0: resolution height = -480"}},
+      {"fractional width", euroc_resolution("[752.5, 480]"), {"cam0: resolution width = 752.5"}},
+      {"resolution of one value", euroc_resolution("[752]"), {"cam0: resolution must be [width, height]"}},
       {"bottom row", replaced(tum, "  - [0, 0, 0, 1]\n  cam_overlaps: [1]", "  - [0, 0, 0.5, 1]\n  cam_overlaps: [1]"),
        {"cam0: T_cam_imu bottom row is not (0, 0, 0, 1)"}},
-      {"not a rotation", euroc + "  T_cam_imu:\n  - [1.001, 0, 0, 0]\n  - [0, 1, 0, 0]\n  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n",
+      {"not a rotation", euroc_cam1_imu("[1.001, 0, 0, 0]", "[0, 1, 0, 0]", "[0, 0, 1, 0]", "[0, 0, 0, 1]"),
        {"cam1: T_cam_imu rotation block is not a rotation", "tolerance 1e-6"}},
-      {"a reflection", euroc + "  T_cam_imu:\n  - [-1, 0, 0, 0]\n  - [0, 1, 0, 0]\n  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n",
+      {"a reflection", euroc_cam1_imu("[-1, 0, 0, 0]", "[0, 1, 0, 0]", "[0, 0, 1, 0]", "[0, 0, 0, 1]"),
        {"cam1: T_cam_imu rotation block is not a rotation", "det must be +1"}},
-      {"three rows", euroc + "  T_cam_imu:\n  - [1, 0, 0, 0]\n  - [0, 1, 0, 0]\n  - [0, 0, 1, 0]\n",
-       {"cam1: T_cam_imu must be a 4x4 matrix"}},
-      {"not finite transform", euroc + "  T_cam_imu:\n  - [1, 0, 0, -inf]\n  - [0, 1, 0, 0]\n  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n",
+      {"three rows", euroc_cam1_imu("[1, 0, 0, 0]", "[0, 1, 0, 0]", "[0, 0, 1, 0]"), {"cam1: T_cam_imu must be a 4x4 matrix"}},
+      {"not finite transform", euroc_cam1_imu("[1, 0, 0, -inf]", "[0, 1, 0, 0]", "[0, 0, 1, 0]", "[0, 0, 0, 1]"),
        {"cam1: T_cam_imu[0][3]", "not finite"}},
       {"T_cn_cnm1 on cam0", replaced(euroc, "cam0:\n", "cam0:\n" + matrix_yaml("T_cn_cnm1", kEurocCam1Cam0)),
        {"cam0: T_cn_cnm1", "cam1 and later"}},
