@@ -338,7 +338,9 @@ TYPED_TEST(CameraModelTest, DomainEdgeBehindTheCameraAndNonFiniteInput) {
   // Whatever comes back as valid is finite, over a wide grid of points and pixels.
   for (double theta = 0; theta <= std::numbers::pi; theta += 0.05) {
     for (const double distance : {1e-300, 1e-3, 1.0, 1e3, 1e300}) {
-      if (Model::project(q, this->point_at(theta, 0.4, distance), &pixel)) EXPECT_TRUE(pixel.allFinite());
+      if (Model::project(q, this->point_at(theta, 0.4, distance), &pixel)) {
+        EXPECT_TRUE(pixel.allFinite());
+      }
     }
   }
   for (double u = -5000; u <= 5000; u += 250) {
@@ -435,7 +437,7 @@ TEST(CameraModelNames, UnknownPairsListTheValidOnes) {
   EXPECT_THROW(visit_camera_model(CameraModelKind(99), []<class Model>() { return 0; }), InvalidArgument);
 }
 
-TEST(CameraIntrinsics, DispatchesAndRejectsWrongParameters) {
+TEST(CameraModelIntrinsics, DispatchesAndRejectsWrongParameters) {
   CameraIntrinsics camera{CameraModelKind::kPinholeRadtan, ModelCase<PinholeRadtanCamera>::parameters(), 752, 480};
   EXPECT_NO_THROW(camera.check());
   const Vector3d point(0.3, -0.2, 2.0);
