@@ -1,15 +1,11 @@
-// sensor.yaml / imu.yaml: the document parsed by yaml-cpp, then the noise model and T_BS taken
-// from it with positions (file:line:column) in every message.
+// sensor.yaml / imu.yaml: the document parsed by yaml-cpp (yaml_document.hpp), then the noise model
+// and T_BS taken from it with positions (file:line:column) in every message.
 
 #include "liespline/io/imu_noise.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <iterator>
-#include <map>
-#include <string_view>
+#include <string>
 #include <utility>
-#include <vector>
 
 #include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
