@@ -119,6 +119,8 @@ liespline_short_fits_in_slow_builds(test_fit_defaults)
 
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
 liespline_add_test(test_simulation LABEL numerics)
+# Calibration targets (corner numbering) and the calibration motion of the simulator.
+liespline_add_test(test_calibration_targets LABEL numerics)
 if(TARGET liespline)
   find_package(nlohmann_json 3.10 REQUIRED)
   function(liespline_add_cli_test name)

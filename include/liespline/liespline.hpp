@@ -2,6 +2,7 @@
 // Umbrella header of the liespline core (header-only, depends on Eigen alone).
 #include "liespline/basis/basis_coefficients.hpp"
 #include "liespline/basis/blending_matrix.hpp"
+#include "liespline/calibration/calibration_target.hpp"
 #include "liespline/core/errors.hpp"
 #include "liespline/core/time.hpp"
 #include "liespline/groups/lie_group.hpp"

@@ -146,36 +146,49 @@ class DroneMotion {
 /// The longest built-in motion [s] (about 11.6 days).
 inline constexpr double kMaxReferenceDurationS = 1e6;
 
-/// Throws InvalidArgument for a duration that is not finite and in (0, kMaxReferenceDurationS] s
-/// or a knot spacing ≤ 0.
-template <int K = 4>
-SplitSpline<K> reference_trajectory(const ReferenceTrajectoryOptions& options) {
-  if (!std::isfinite(options.duration_s) || !(options.duration_s > 0.0) ||
-      options.duration_s > kMaxReferenceDurationS) {
+namespace detail {
+
+/// The split spline through motion(t) (a Pose of t in seconds from t0): control points at the
+/// centres of their basis functions' supports, enough of them to cover duration_s in whole knot
+/// intervals. Throws InvalidArgument for a duration that is not finite and in
+/// (0, kMaxReferenceDurationS] s or a knot spacing <= 0.
+template <int K, class Motion>
+SplitSpline<K> spline_through_motion(TimeNs t0_ns, double duration_s, TimeNs knot_spacing_ns, const Motion& motion) {
+  if (!std::isfinite(duration_s) || !(duration_s > 0.0) || duration_s > kMaxReferenceDurationS) {
     std::ostringstream msg;
-    msg << "trajectory duration " << options.duration_s << " s is invalid; it must be in (0, 1e6] s";
+    msg << "trajectory duration " << duration_s << " s is invalid; it must be in (0, 1e6] s";
     throw InvalidArgument(msg.str());
   }
-  if (options.knot_spacing_ns <= 0) {
-    throw InvalidArgument("knot spacing " + std::to_string(options.knot_spacing_ns) +
-                          " ns is invalid; it must be > 0");
+  if (knot_spacing_ns <= 0) {
+    throw InvalidArgument("knot spacing " + std::to_string(knot_spacing_ns) + " ns is invalid; it must be > 0");
   }
-  const double dt_s = ns_to_seconds(options.knot_spacing_ns);
-  const auto segments = static_cast<std::size_t>(std::ceil(options.duration_s / dt_s - 1e-9));
+  const double dt_s = ns_to_seconds(knot_spacing_ns);
+  const auto segments = static_cast<std::size_t>(std::ceil(duration_s / dt_s - 1e-9));
   const std::size_t count = std::max<std::size_t>(segments, 1) + K - 1;
-  const detail::HandheldMotion handheld(options.seed);
-  const detail::DroneMotion drone(options.seed);
   std::vector<SO3d> rotations;
   std::vector<Eigen::Vector3d> positions;
   rotations.reserve(count);
   positions.reserve(count);
   for (std::size_t m = 0; m < count; ++m) {
     const double t = (static_cast<double>(m) + 1.0 - 0.5 * K) * dt_s;  // support centre
-    const detail::Pose pose = options.motion == ReferenceMotion::kHandheld ? handheld(t) : drone(t);
+    const Pose pose = motion(t);
     rotations.push_back(pose.rotation);
     positions.push_back(pose.position);
   }
-  return SplitSpline<K>(options.t0_ns, options.knot_spacing_ns, std::move(rotations), positions);
+  return SplitSpline<K>(t0_ns, knot_spacing_ns, std::move(rotations), positions);
+}
+
+}  // namespace detail
+
+/// Throws InvalidArgument for a duration that is not finite and in (0, kMaxReferenceDurationS] s
+/// or a knot spacing ≤ 0.
+template <int K = 4>
+SplitSpline<K> reference_trajectory(const ReferenceTrajectoryOptions& options) {
+  const detail::HandheldMotion handheld(options.seed);
+  const detail::DroneMotion drone(options.seed);
+  return detail::spline_through_motion<K>(options.t0_ns, options.duration_s, options.knot_spacing_ns, [&](double t) {
+    return options.motion == ReferenceMotion::kHandheld ? handheld(t) : drone(t);
+  });
 }
 
 }  // namespace liespline::simulation
