@@ -11,7 +11,7 @@ else()
 endif()
 add_library(liespline_io STATIC io/spline_description.cpp
   io/text_parsing.cpp io/timed_rows.cpp io/tum.cpp io/euroc.cpp io/csv_columns.cpp io/csv_poses.cpp io/csv_imu.cpp
-  io/imu_noise.cpp)
+  io/imu_noise.cpp io/yaml_document.cpp io/kalibr_target.cpp io/corner_observations.cpp)
 add_library(liespline::io ALIAS liespline_io)
 set_target_properties(liespline_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(liespline_io PUBLIC liespline::core PRIVATE nlohmann_json::nlohmann_json ${liespline_yaml_cpp})

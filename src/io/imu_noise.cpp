@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
-#include <map>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -16,85 +14,15 @@
 
 #include "liespline/io/text_parsing.hpp"
 #include "timed_rows.hpp"
+#include "yaml_document.hpp"
 
 namespace liespline::io {
 namespace {
 
-// A parsed document and what messages need to point into it.
-struct YamlDocument {
-  std::string source;
-  YAML::Node root;
-  std::size_t line_count = 0;
-
-  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
-    if (mark.is_null()) fail_at_end(what);
-    throw TextFormatError(source, std::size_t(mark.line) + 1, std::size_t(mark.column) + 1, what);
-  }
-  [[noreturn]] void fail_at_end(const std::string& what) const {
-    throw TextFormatError(source, line_count + 1, 1, what);
-  }
-};
-
-// YAML lets a later key silently replace an earlier one; for calibration values that hides a
-// mistake, so every mapping must have distinct keys.
-void reject_duplicate_keys(const YamlDocument& document, const YAML::Node& node) {
-  if (node.IsSequence()) {
-    for (const YAML::Node& item : node) reject_duplicate_keys(document, item);
-    return;
-  }
-  if (!node.IsMap()) return;
-  std::map<std::string, int> first_line;
-  for (const auto& entry : node) {
-    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string("<not a scalar>");
-    const auto [it, inserted] = first_line.emplace(key, entry.first.Mark().line + 1);
-    if (!inserted) {
-      document.fail(entry.first.Mark(), "duplicate key '" + escaped_text(key) + "' (already set on line " +
-                                            std::to_string(it->second) + "); each key may appear once");
-    }
-    reject_duplicate_keys(document, entry.second);
-  }
-}
-
-YamlDocument load(std::istream& in, const std::string& source) {
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw FileError("cannot read '" + source + "'");
-  text.erase(0, text.size() - without_byte_order_mark(text).size());
-  // OpenCV (EuRoC, Kimera) writes "%YAML:1.0", which is not a YAML directive: blank that line,
-  // keeping the line numbers.
-  if (text.starts_with("%YAML:")) text.erase(0, std::min(text.find('\n'), text.size()));
-  YamlDocument document{source, {}, std::size_t(std::count(text.begin(), text.end(), '\n'))};
-  if (!text.empty() && text.back() != '\n') ++document.line_count;
-  try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1) {
-      document.fail(documents[1].Mark(), "a second document ('---') is not supported; expected one");
-    }
-    if (!documents.empty()) document.root = documents.front();
-  } catch (const YAML::Exception& e) {
-    document.fail(e.mark, "not valid YAML: " + escaped_text(e.msg));
-  }
-  if (!document.root.IsDefined() || document.root.IsNull()) {
-    document.fail_at_end("no keys; expected an IMU sensor.yaml (EuRoC) or imu.yaml (Kalibr) with gyroscope_noise_density etc.");
-  }
-  if (!document.root.IsMap()) {
-    document.fail(document.root.Mark(), "expected 'key: value' lines (a mapping) at the top level");
-  }
-  reject_duplicate_keys(document, document.root);
-  return document;
-}
-
-double finite_value(const YamlDocument& document, const YAML::Node& node, const std::string& name) {
-  if (!node.IsScalar()) document.fail(node.Mark(), "'" + name + "' must be a single value, not a list or nested block");
-  const Parsed<double> number = parse_number_text(node.Scalar());
-  if (!number.ok()) document.fail(node.Mark(), name + ": " + number.error);
-  if (!std::isfinite(number.value)) {
-    document.fail(node.Mark(), name + ": " + quoted_excerpt(node.Scalar()) + " is not finite");
-  }
-  return number.value;
-}
+using detail::YamlDocument;
 
 double positive_value(const YamlDocument& document, const YAML::Node& node, const std::string& name) {
-  const double x = finite_value(document, node, name);
+  const double x = detail::finite_yaml_value(document, node, name);
   if (!(x > 0.0)) document.fail(node.Mark(), name + " = " + escaped_text(node.Scalar()) + " must be > 0");
   return x;
 }
@@ -117,7 +45,7 @@ Eigen::Matrix4d transform(const YamlDocument& document, const YAML::Node& key, c
   for (const char* size : {"rows", "cols"}) {
     const YAML::Node value = t_bs[size];
     if (!value) document.fail(key.Mark(), std::string("T_BS has no '") + size + ": 4'");
-    if (finite_value(document, value, std::string("T_BS ") + size) != 4.0) {
+    if (detail::finite_yaml_value(document, value, std::string("T_BS ") + size) != 4.0) {
       document.fail(value.Mark(), std::string("T_BS ") + size + " = " + escaped_text(value.Scalar()) +
                                       "; expected 4 (a 4x4 transform)");
     }
@@ -131,7 +59,7 @@ Eigen::Matrix4d transform(const YamlDocument& document, const YAML::Node& key, c
   }
   Eigen::Matrix4d T;
   for (int k = 0; k < 16; ++k) {
-    T(k / 4, k % 4) = finite_value(document, data[std::size_t(k)], "T_BS data[" + std::to_string(k) + "]");
+    T(k / 4, k % 4) = detail::finite_yaml_value(document, data[std::size_t(k)], "T_BS data[" + std::to_string(k) + "]");
   }
   if (const std::string problem = rigid_transform_problem(T); !problem.empty()) {
     // Point at the bottom row or at the rotation block.
@@ -140,18 +68,11 @@ Eigen::Matrix4d transform(const YamlDocument& document, const YAML::Node& key, c
   return T;
 }
 
-// The key node of `name` (for positions), or a null node.
-YAML::Node key_node(const YAML::Node& map, std::string_view name) {
-  for (const auto& entry : map) {
-    if (entry.first.IsScalar() && entry.first.Scalar() == name) return entry.first;
-  }
-  return YAML::Node(YAML::NodeType::Undefined);
-}
-
 }  // namespace
 
 ImuNoise read_imu_noise(std::istream& in, const std::string& source) {
-  const YamlDocument document = load(in, source);
+  const YamlDocument document = detail::load_yaml_mapping(
+      in, source, "an IMU sensor.yaml (EuRoC) or imu.yaml (Kalibr) with gyroscope_noise_density etc.");
   const YAML::Node& top = document.root;
   const auto required = [&](const char* key) {
     const YAML::Node value = top[key];
@@ -166,7 +87,7 @@ ImuNoise read_imu_noise(std::istream& in, const std::string& source) {
   const char* const rate_key = top["rate_hz"] ? "rate_hz" : "update_rate";
   if (!top[rate_key]) document.fail_at_end("missing key 'rate_hz' (EuRoC) or 'update_rate' (Kalibr)");
   noise.rate_hz = positive_value(document, top[rate_key], rate_key);
-  if (const YAML::Node t_bs = top["T_BS"]) noise.T_BS = transform(document, key_node(top, "T_BS"), t_bs);
+  if (const YAML::Node t_bs = top["T_BS"]) noise.T_BS = transform(document, detail::yaml_key_node(top, "T_BS"), t_bs);
   return noise;
 }
 

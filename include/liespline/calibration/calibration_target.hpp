@@ -49,6 +49,9 @@ enum class TargetType { kAprilGrid, kCheckerboard };
 /// The largest tag or corner count along one side of a target. Real boards have tens; the bound
 /// keeps every corner count and id within int.
 inline constexpr int kMaxTargetGridSide = 10000;
+/// The fewest tags along a side of an AprilGrid, and inner corners along a side of a checkerboard.
+inline constexpr int kMinAprilGridSide = 1;
+inline constexpr int kMinCheckerboardSide = 2;
 
 }  // namespace liespline::calibration
 
@@ -89,8 +92,8 @@ inline void require_length(double value, bool zero_allowed, const char* name, co
 /// InvalidArgument naming the field and its valid range: tag_cols, tag_rows in [1, 10000],
 /// tag_size_m finite > 0, tag_spacing finite >= 0.
 inline void validate(const AprilGrid& grid) {
-  detail::require_grid_side(grid.tag_cols, 1, "AprilGrid tag_cols (tagCols)");
-  detail::require_grid_side(grid.tag_rows, 1, "AprilGrid tag_rows (tagRows)");
+  detail::require_grid_side(grid.tag_cols, kMinAprilGridSide, "AprilGrid tag_cols (tagCols)");
+  detail::require_grid_side(grid.tag_rows, kMinAprilGridSide, "AprilGrid tag_rows (tagRows)");
   detail::require_length(grid.tag_size_m, false, "AprilGrid tag_size_m (tagSize)", " m");
   detail::require_length(grid.tag_spacing, true, "AprilGrid tag_spacing (tagSpacing)", "");
 }
@@ -98,8 +101,8 @@ inline void validate(const AprilGrid& grid) {
 /// InvalidArgument naming the field and its valid range: target_cols, target_rows in [2, 10000]
 /// (a board has at least 2 × 2 inner corners), spacings finite > 0.
 inline void validate(const Checkerboard& board) {
-  detail::require_grid_side(board.target_cols, 2, "Checkerboard target_cols (targetCols)");
-  detail::require_grid_side(board.target_rows, 2, "Checkerboard target_rows (targetRows)");
+  detail::require_grid_side(board.target_cols, kMinCheckerboardSide, "Checkerboard target_cols (targetCols)");
+  detail::require_grid_side(board.target_rows, kMinCheckerboardSide, "Checkerboard target_rows (targetRows)");
   detail::require_length(board.row_spacing_m, false, "Checkerboard row_spacing_m (rowSpacingMeters)", " m");
   detail::require_length(board.col_spacing_m, false, "Checkerboard col_spacing_m (colSpacingMeters)", " m");
 }
