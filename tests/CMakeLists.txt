@@ -71,6 +71,7 @@ liespline_add_test(test_io_errors liespline::io LABEL io)
 liespline_add_test(test_readers liespline::io LABEL io)
 liespline_add_test(test_readers_data liespline::io LABEL io)
 liespline_add_test(test_readers_layouts liespline::io LABEL io)
+liespline_add_test(test_calibration_io liespline::io LABEL io)  # target yaml, corner observations
 liespline_add_test(test_groups LABEL numerics)
 liespline_add_test(test_groups_scalar_types Ceres::ceres LABEL scalar_types)
 liespline_add_test(test_basis LABEL numerics)

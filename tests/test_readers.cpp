@@ -23,36 +23,15 @@
 #include "liespline/io/imu_noise.hpp"
 #include "liespline/io/text_parsing.hpp"
 #include "liespline/io/tum.hpp"
+#include "test_support/text_error_checks.hpp"
 
 namespace liespline {
 namespace {
 
 using io::TextFormatError;
 
-// Runs f and expects a TextFormatError at (line, column) whose message holds every fragment.
-void expect_text_error(const std::function<void()>& f, std::size_t line, std::size_t column,
-                       std::initializer_list<std::string> fragments) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one at line " << line << " column " << column;
-  } catch (const TextFormatError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(e.line(), line) << message;
-    EXPECT_EQ(e.column(), column) << message;
-    const std::string prefix = e.source() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
-    EXPECT_EQ(message.rfind(prefix, 0), 0u) << "message: " << message << "\nlacks prefix: " << prefix;
-    for (const std::string& fragment : fragments) {
-      EXPECT_NE(message.find(fragment), std::string::npos) << "message: " << message << "\nlacks: " << fragment;
-    }
-  }
-}
-
-// 1-based column of `token` in `line` (its first occurrence).
-std::size_t column_of(const std::string& line, const std::string& token) {
-  const std::size_t at = line.find(token);
-  EXPECT_NE(at, std::string::npos) << token << " not in " << line;
-  return at + 1;
-}
+using test::column_of;
+using test::expect_text_error;
 
 io::ReadResult<io::PoseSample> tum(const std::string& text, const io::ReadOptions& options = {}) {
   std::istringstream in(text);

@@ -18,9 +18,6 @@
 namespace liespline::io {
 namespace {
 
-using calibration::AprilGrid;
-using calibration::CalibrationTarget;
-using calibration::Checkerboard;
 using calibration::TargetType;
 using detail::YamlDocument;
 
@@ -43,19 +40,20 @@ class TargetReader {
  public:
   TargetReader(const YamlDocument& document, TargetType type) : document_(document), type_(type) {}
 
-  const YAML::Node& value_of(std::size_t key_index) const {
+  // By value: assigning to an existing YAML::Node would assign into the node it refers to.
+  YAML::Node value_of(std::size_t key_index) const {
     const std::string key(keys_of(type_)[key_index]);
-    value_ = document_.root[key];
-    if (!value_) {
+    const YAML::Node value = document_.root[key];
+    if (!value) {
       document_.fail_at_end("missing key '" + key + "'; a target_type '" + std::string(to_name(type_)) +
                             "' file needs " + keys_text(type_));
     }
-    if (!value_.IsScalar()) document_.fail(value_.Mark(), key + " must be a single value, not a list or nested block");
-    return value_;
+    if (!value.IsScalar()) document_.fail(value.Mark(), key + " must be a single value, not a list or nested block");
+    return value;
   }
 
   int count(std::size_t key_index, int minimum) const {
-    const YAML::Node& node = value_of(key_index);
+    const YAML::Node node = value_of(key_index);
     const std::string& text = node.Scalar();
     const std::string_view key = keys_of(type_)[key_index];
     const std::string range = "[" + std::to_string(minimum) + ", " + std::to_string(calibration::kMaxTargetGridSide) + "]";
@@ -72,7 +70,7 @@ class TargetReader {
   }
 
   double length(std::size_t key_index, bool zero_allowed) const {
-    const YAML::Node& node = value_of(key_index);
+    const YAML::Node node = value_of(key_index);
     const std::string key(keys_of(type_)[key_index]);
     const double value = detail::finite_yaml_value(document_, node, key);
     if (zero_allowed ? !(value >= 0.0) : !(value > 0.0)) {
@@ -85,12 +83,11 @@ class TargetReader {
  private:
   const YamlDocument& document_;
   TargetType type_;
-  mutable YAML::Node value_;
 };
 
 }  // namespace
 
-CalibrationTarget read_kalibr_target(std::istream& in, const std::string& source) {
+calibration::CalibrationTarget read_kalibr_target(std::istream& in, const std::string& source) {
   const YamlDocument document = detail::load_yaml_mapping(
       in, source, "a Kalibr target yaml: target_type ('" + choice_names_text<TargetType>() + "') and its keys");
   const YAML::Node type_node = document.root["target_type"];
@@ -115,36 +112,38 @@ CalibrationTarget read_kalibr_target(std::istream& in, const std::string& source
   }
   const TargetReader reader(document, type);
   if (type == TargetType::kAprilGrid) {
-    return CalibrationTarget(AprilGrid{reader.count(0, calibration::kMinAprilGridSide),
-                                       reader.count(1, calibration::kMinAprilGridSide), reader.length(2, false),
-                                       reader.length(3, true)});
+    const int cols = reader.count(0, calibration::kMinAprilGridSide);
+    const int rows = reader.count(1, calibration::kMinAprilGridSide);
+    return calibration::CalibrationTarget(
+        calibration::AprilGrid{cols, rows, reader.length(2, false), reader.length(3, true)});
   }
-  return CalibrationTarget(Checkerboard{reader.count(0, calibration::kMinCheckerboardSide),
-                                        reader.count(1, calibration::kMinCheckerboardSide), reader.length(2, false),
-                                        reader.length(3, false)});
+  const int cols = reader.count(0, calibration::kMinCheckerboardSide);
+  const int rows = reader.count(1, calibration::kMinCheckerboardSide);
+  return calibration::CalibrationTarget(
+      calibration::Checkerboard{cols, rows, reader.length(2, false), reader.length(3, false)});
 }
 
-CalibrationTarget read_kalibr_target(const std::filesystem::path& path) {
+calibration::CalibrationTarget read_kalibr_target(const std::filesystem::path& path) {
   std::ifstream in = open_text_file(path, "target yaml");
   return read_kalibr_target(in, path.string());
 }
 
-void write_kalibr_target(std::ostream& out, const CalibrationTarget& target) {
+void write_kalibr_target(std::ostream& out, const calibration::CalibrationTarget& target) {
   const auto& keys = keys_of(target.type());
   const auto line = [&](std::size_t index, const std::string& value) { return std::string(keys[index]) + ": " + value + "\n"; };
   std::string text = "target_type: '" + std::string(to_name(target.type())) + "'\n";
-  if (const auto* grid = std::get_if<AprilGrid>(&target.geometry())) {
+  if (const auto* grid = std::get_if<calibration::AprilGrid>(&target.geometry())) {
     text += line(0, std::to_string(grid->tag_cols)) + line(1, std::to_string(grid->tag_rows)) +
             line(2, format_double(grid->tag_size_m)) + line(3, format_double(grid->tag_spacing));
   } else {
-    const Checkerboard& board = std::get<Checkerboard>(target.geometry());
+    const calibration::Checkerboard& board = std::get<calibration::Checkerboard>(target.geometry());
     text += line(0, std::to_string(board.target_cols)) + line(1, std::to_string(board.target_rows)) +
             line(2, format_double(board.row_spacing_m)) + line(3, format_double(board.col_spacing_m));
   }
   out << text;
 }
 
-void write_kalibr_target(const std::filesystem::path& path, const CalibrationTarget& target) {
+void write_kalibr_target(const std::filesystem::path& path, const calibration::CalibrationTarget& target) {
   detail::write_text_file(path, [&](std::ostream& out) { write_kalibr_target(out, target); });
 }
 
