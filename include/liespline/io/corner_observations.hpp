@@ -12,7 +12,6 @@
 // after image); the rows of different cameras may interleave. The rows with the same time and
 // camera are one frame: a corner id may appear once per frame.
 
-#include <cstddef>
 #include <filesystem>
 #include <istream>
 #include <ostream>
@@ -26,17 +25,18 @@
 
 namespace liespline::io {
 
+/// A corner of a frame.
+struct CornerPixel {
+  int corner_id = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+};
+
 /// One row of the file.
 struct CornerObservation {
   TimeNs t_ns = 0;
   int camera = 0;
   int corner_id = 0;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  ///< (u, v), top-left pixel centre at (0, 0)
-};
-
-struct CornerPixel {
-  int corner_id = 0;
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
 };
 
 /// The corners one camera detected in one image, in file order.
