@@ -154,7 +154,7 @@ TEST(CalibrationMotion, ClosedFormIsSmooth) {
     EXPECT_LT((angular_velocity(h) - angular_velocity(h / 2)).norm(), 1e-4) << "t = " << t;
     const Eigen::Vector3d second_difference =
         (pose_at(motion, t + h).position - 2 * pose_at(motion, t).position + pose_at(motion, t - h).position) / (h * h);
-    EXPECT_LT(second_difference.norm(), 10.0) << "t = " << t;  // Σ a·(2πf)² ≈ 3.6 m/s² per axis
+    EXPECT_LT(second_difference.norm(), 10.0) << "t = " << t;  // Σ a·(2πf)²: 2.9, 4.7, 3.4 m/s² per axis
   }
 }
 
@@ -166,6 +166,9 @@ TEST(CalibrationMotion, StaysAboveTheBoardLookingAtItsCentre) {
     options.seed = seed;
     const SplitSpline<4> truth = calibration_trajectory<4>(options);
     double largest_angle = 0.0, nearest = 1e9, farthest = 0.0;
+    Eigen::Array2d offset_peak = Eigen::Array2d::Zero();
+    Eigen::Array3d turn_peak = Eigen::Array3d::Zero();
+    const SO3d facing_down = SO3d::from_matrix(Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix());
     for (TimeNs t = truth.t_min_ns(); t <= truth.t_max_ns(); t += 10'000'000) {
       const auto k = pose_kinematics<kValue>(truth, t);
       const Eigen::Vector3d to_centre = options.board_centre_w - k.position;
@@ -173,13 +176,24 @@ TEST(CalibrationMotion, StaysAboveTheBoardLookingAtItsCentre) {
       largest_angle = std::max(largest_angle, std::acos(std::clamp(optical_axis.dot(to_centre.normalized()), -1.0, 1.0)));
       nearest = std::min(nearest, k.position.z());
       farthest = std::max(farthest, k.position.z());
-      EXPECT_LT((k.position - options.board_centre_w).head<2>().norm(), 0.4) << "t = " << t;
+      offset_peak = offset_peak.max((k.position - options.board_centre_w).head<2>().array().abs());
+      // The rig's rotation from facing straight down (camera z along world −z).
+      const Eigen::Vector3d turn = (facing_down.inverse() * k.rotation).log();
+      turn_peak = turn_peak.max(turn.array().abs());
     }
-    // The tilts bound the angle by acos(cos 0.55 · cos 0.55) = 43.4°; the spline rounds a little.
-    EXPECT_LT(largest_angle * 180.0 / std::numbers::pi, 45.0) << "seed " << seed;
+    // The tilts bound the angle by acos(cos 0.44 · cos 0.44) = 35.0°; the spline rounds a little.
+    EXPECT_LT(largest_angle * 180.0 / std::numbers::pi, 36.0) << "seed " << seed;
     EXPECT_GT(nearest, 0.6) << "seed " << seed;
     EXPECT_LT(farthest, 1.2) << "seed " << seed;
     EXPECT_GT(farthest - nearest, 0.3) << "seed " << seed;  // the distance varies, too
+    for (int axis = 0; axis < 2; ++axis) {  // sways of ±0.23 m along x and y
+      EXPECT_GT(offset_peak(axis), 0.2) << "seed " << seed << " axis " << axis;
+      EXPECT_LT(offset_peak(axis), 0.3) << "seed " << seed << " axis " << axis;
+    }
+    for (int axis = 0; axis < 3; ++axis) {  // about ±37–43° per axis
+      EXPECT_GT(turn_peak(axis), 0.55) << "seed " << seed << " axis " << axis;
+      EXPECT_LT(turn_peak(axis), 0.8) << "seed " << seed << " axis " << axis;
+    }
   }
 }
 
@@ -202,10 +216,10 @@ TEST(CalibrationMotion, ExcitesEveryRotationAndTranslationAxis) {
   const Eigen::Array3d omega_rms = (omega_sq / n).sqrt();
   const Eigen::Array3d accel_rms = (accel_sq / n).sqrt();
   for (int axis = 0; axis < 3; ++axis) {
-    // Waves of 0.45–0.55 rad at 0.34–0.53 Hz and 0.1 rad at 1.2–1.5 Hz: about 1 rad/s RMS.
+    // Waves of 0.36–0.5 rad at 0.34–0.53 Hz and 0.08 rad at 1.2–1.5 Hz: about 1 rad/s RMS.
     EXPECT_GT(omega_rms(axis), 0.7) << "axis " << axis;
     EXPECT_LT(omega_peak(axis), 6.0) << "axis " << axis;  // a hand-held sweep, not a spin
-    // 0.2 m at ~0.4 Hz and 0.05 m at ~1.1 Hz: about 1.7 m/s² RMS.
+    // 0.18–0.22 m at 0.31–0.43 Hz and 0.05–0.06 m at 1–1.3 Hz: about 1.7–2.6 m/s² RMS.
     EXPECT_GT(accel_rms(axis), 0.8) << "axis " << axis;
   }
 }

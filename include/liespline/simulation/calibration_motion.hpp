@@ -4,12 +4,13 @@
 // R^3 × SO(3) spline of the IMU pose T_w_i. The IMU frame is taken as the camera frame, z along
 // the optical axis (a rig's camera–IMU rotation is a separate calibration parameter):
 //
-//  * position: above the board centre, 0.9 m away on average (0.62–1.18 m), swaying ±0.25 m in
+//  * position: above the board centre, 0.9 m away on average (0.62–1.18 m), swaying ±0.23 m in
 //    x and y and ±0.28 m in distance, at 0.31–1.31 Hz;
 //  * orientation: the optical axis points at the board centre (a look-at from the position),
-//    then tilts about the camera's x and y axes by up to ±0.55 rad (±31.5°) each and turns about
-//    the optical axis by up to ±0.65 rad (±37°), at 0.34–1.49 Hz. The tilts keep the board centre
-//    within acos(cos 0.55 · cos 0.55) ≈ 43.4° of the optical axis at every instant.
+//    then tilts about the camera's x and y axes by up to ±0.44 rad (±25°) each and turns about
+//    the optical axis by up to ±0.58 rad (±33°), at 0.34–1.49 Hz. With the look-at's share the
+//    rig turns by about ±0.65–0.75 rad (±37–43°) about each axis from facing straight down, and
+//    the board centre stays within acos(cos 0.44 · cos 0.44) ≈ 35° of the optical axis.
 //
 // Two waves per axis (a slow sweep and a faster shake), phases from the seed, as the reference
 // trajectories build theirs; the spline samples the closed form the same way, and its
@@ -75,10 +76,10 @@ class CalibrationMotion {
   };
   // Position offsets [m] (x, y, distance) and tilts [rad] (about camera x, y, z): distinct
   // frequencies, so that the axes do not move in lockstep.
-  static constexpr WaveShape kSweep[3] = {{0.2, 0.31}, {0.2, 0.43}, {0.22, 0.37}};
+  static constexpr WaveShape kSweep[3] = {{0.18, 0.31}, {0.18, 0.43}, {0.22, 0.37}};
   static constexpr WaveShape kShake[3] = {{0.05, 1.07}, {0.05, 1.31}, {0.06, 0.97}};
-  static constexpr WaveShape kTiltSweep[3] = {{0.45, 0.53}, {0.45, 0.47}, {0.55, 0.34}};
-  static constexpr WaveShape kTiltShake[3] = {{0.1, 1.41}, {0.1, 1.23}, {0.1, 1.49}};
+  static constexpr WaveShape kTiltSweep[3] = {{0.36, 0.53}, {0.36, 0.47}, {0.5, 0.34}};
+  static constexpr WaveShape kTiltShake[3] = {{0.08, 1.41}, {0.08, 1.23}, {0.08, 1.49}};
 
   Eigen::Vector3d board_centre_w_;
   Wave sweep_[3], shake_[3], tilt_[3], tilt_shake_[3];
