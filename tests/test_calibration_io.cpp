@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "liespline/io/corner_observations.hpp"
@@ -254,6 +256,26 @@ TEST(CornerObservations, WriterRefusesWhatTheReaderWouldNotGiveBack) {
   has(message_of<InvalidArgument>(write({CornerFrame{100, -1, {{1, {1, 2}}}}})), "camera index must be >= 0");
   has(message_of<InvalidArgument>(write({CornerFrame{100, 0, {{1, {1, std::nan("")}}}}})), "non-finite pixel");
   EXPECT_NO_THROW(write({good, CornerFrame{100, 1, {{1, {1, 2}}}}})());
+}
+
+// The path versions: written through a temporary and renamed, read back; a directory or a
+// missing file is a FileError.
+TEST(CalibrationFiles, WriteAndReadThroughPaths) {
+  const std::filesystem::path directory =
+      std::filesystem::temp_directory_path() / ("liespline_calibration_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(directory);
+  const CalibrationTarget target(AprilGrid{6, 6, 0.088, 0.3});
+  write_kalibr_target(directory / "aprilgrid.yaml", target);
+  EXPECT_EQ(geometry_of(read_kalibr_target(directory / "aprilgrid.yaml")), geometry_of(target));
+  const std::vector<CornerFrame> frames = {{100, 0, {{3, {1.25, 2.5}}}}, {100, 1, {{4, {3.0, 4.0}}}}};
+  write_corner_observations(directory / "corners.csv", frames);
+  const std::vector<CornerFrame> back = read_corner_observations(directory / "corners.csv");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[1].corners[0].pixel, Eigen::Vector2d(3.0, 4.0));
+  EXPECT_THROW(read_corner_observations(directory), FileError);
+  EXPECT_THROW(read_corner_observations(directory / "missing.csv"), FileError);
+  EXPECT_THROW(read_kalibr_target(directory), FileError);
+  std::filesystem::remove_all(directory);
 }
 
 }  // namespace
