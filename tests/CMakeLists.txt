@@ -72,6 +72,7 @@ liespline_add_test(test_readers liespline::io LABEL io)
 liespline_add_test(test_readers_data liespline::io LABEL io)
 liespline_add_test(test_readers_layouts liespline::io LABEL io)
 liespline_add_test(test_kalibr_camchain liespline::io LABEL io)
+liespline_add_test(test_calibration_io liespline::io LABEL io)  # target yaml, corner observations
 liespline_add_test(test_groups LABEL numerics)
 liespline_add_test(test_groups_scalar_types Ceres::ceres LABEL scalar_types)
 liespline_add_test(test_basis LABEL numerics)
@@ -121,6 +122,8 @@ liespline_short_fits_in_slow_builds(test_fit_defaults)
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
 liespline_add_test(test_simulation LABEL numerics)
 liespline_add_test(test_camera_models LABEL numerics)
+# Calibration targets (corner numbering) and the calibration motion of the simulator.
+liespline_add_test(test_calibration_targets LABEL numerics)
 if(TARGET liespline)
   find_package(nlohmann_json 3.10 REQUIRED)
   function(liespline_add_cli_test name)
