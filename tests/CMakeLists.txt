@@ -76,6 +76,10 @@ liespline_add_test(test_groups_scalar_types Ceres::ceres LABEL scalar_types)
 liespline_add_test(test_basis LABEL numerics)
 liespline_add_test(test_initialisation LABEL numerics)
 
+# Camera-IMU calibration initialisation (calibration/): planar target pose from bearings,
+# camera-IMU rotation from angular rates, time offset by cross-correlation.
+liespline_add_test(test_calibration_init LABEL numerics)
+
 # Ceres layer: manifolds, cost functions, trajectory estimation.
 if(TARGET liespline::ceres)
   liespline_add_test(test_ceres_manifolds liespline::ceres GTest::gmock LABEL fit)

@@ -1,0 +1,220 @@
+// Camera-IMU calibration initialisation: planar target pose from bearings, camera-IMU rotation
+// from angular rates, camera-IMU time offset by cross-correlation of angular speeds.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "liespline/calibration/planar_pose.hpp"
+#include "test_support/exception_message.hpp"
+#include "test_support/manifold_fd.hpp"
+
+namespace liespline::calibration {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegree = kPi / 180.0;
+// Half a pixel at a focal length of 190 px (a typical fisheye lens on a 640 × 480 sensor).
+constexpr double kBearingNoiseRad = 0.5 / 190.0;
+
+/// A 6 × 6 grid 0.8 m across (AprilGrid-sized), origin at a corner, on z = 0.
+std::vector<Eigen::Vector3d> board_points() {
+  std::vector<Eigen::Vector3d> points;
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 0; col < 6; ++col) points.emplace_back(0.16 * col, 0.16 * row, 0.0);
+  }
+  return points;
+}
+
+struct Scene {
+  SE3d camera_from_target;
+  std::vector<Eigen::Vector3d> bearings;
+};
+
+/// A camera at `distance` from the board centre, its line of sight at `view_angle` from the
+/// board normal, its optical axis turned `off_axis` away from the board centre (beyond 90° of
+/// the optical axis lie the points of a board turned far enough off axis), random roll.
+Scene view_board(std::mt19937& rng, double distance, double view_angle, double off_axis) {
+  std::uniform_real_distribution<double> uniform(0.0, 2.0 * kPi);
+  const Eigen::Vector3d centre(0.4, 0.4, 0.0);
+  const double azimuth = uniform(rng);
+  const Eigen::Vector3d camera_centre =
+      centre + distance * Eigen::Vector3d(std::sin(view_angle) * std::cos(azimuth),
+                                          std::sin(view_angle) * std::sin(azimuth), -std::cos(view_angle));
+  const Eigen::Vector3d to_centre = (centre - camera_centre).normalized();
+  // Turn the line of sight about a random axis perpendicular to it.
+  const Eigen::Vector3d perpendicular = to_centre.cross(test::random_unit_vector(rng)).normalized();
+  const Eigen::Vector3d z = SO3d::exp(off_axis * perpendicular).act(to_centre);
+  const Eigen::Vector3d x0 = z.cross(test::random_unit_vector(rng)).normalized();
+  Eigen::Matrix3d target_from_camera_rotation;
+  target_from_camera_rotation << x0, z.cross(x0), z;
+  const SE3d target_from_camera(SO3d::from_matrix(target_from_camera_rotation), camera_centre);
+  Scene scene{target_from_camera.inverse(), {}};
+  for (const auto& p : board_points()) scene.bearings.push_back(scene.camera_from_target.act(p).normalized());
+  return scene;
+}
+
+/// Each bearing moved by isotropic Gaussian noise of σ per axis in its tangent plane.
+std::vector<Eigen::Vector3d> noisy(const std::vector<Eigen::Vector3d>& bearings, double sigma, std::mt19937& rng) {
+  std::normal_distribution<double> normal(0.0, sigma);
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& b : bearings) {
+    const Eigen::Matrix<double, 3, 2> E = detail::tangent_basis(b);
+    out.push_back((b + E * Eigen::Vector2d(normal(rng), normal(rng))).normalized());
+  }
+  return out;
+}
+
+/// Log(T_true⁻¹ T_estimated): the estimate's error in the right-perturbation tangent (ρ, φ).
+Eigen::Matrix<double, 6, 1> pose_error(const SE3d& truth, const SE3d& estimate) {
+  return (truth.inverse() * estimate).log();
+}
+
+TEST(PlanarPose, RecoversExactPosesFromPinholeAndFisheyeBearings) {
+  std::mt19937 rng(20200614);
+  std::uniform_real_distribution<double> distance(0.3, 2.0), view(0.0, 60.0 * kDegree);
+  std::uniform_real_distribution<double> fisheye_off_axis(40.0 * kDegree, 65.0 * kDegree);
+  double worst_rotation = 0.0, worst_translation = 0.0, widest_bearing = 0.0;
+  int beyond_90 = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const bool fisheye = trial % 2 == 1;
+    // Steep views at the ends of the range on purpose: 60° at 0.3 m and 2 m.
+    const double view_angle = trial < 4 ? 60.0 * kDegree : view(rng);
+    const double d = trial < 2 ? 0.3 : trial < 4 ? 2.0 : fisheye ? 0.3 + 0.3 * (trial % 7) / 6.0 : distance(rng);
+    const Scene scene = view_board(rng, d, view_angle, fisheye ? fisheye_off_axis(rng) : 0.0);
+    for (const auto& b : scene.bearings) {
+      widest_bearing = std::max(widest_bearing, std::acos(std::clamp(b.z(), -1.0, 1.0)));
+      beyond_90 += b.z() < 0.0 ? 1 : 0;
+    }
+    const PlanarPoseResult result = estimate_planar_pose(board_points(), scene.bearings);
+    ASSERT_TRUE(result.valid) << "trial " << trial << ": " << result.why_not;
+    const auto error = pose_error(scene.camera_from_target, result.camera_from_target);
+    worst_translation = std::max(worst_translation, error.head<3>().norm());
+    worst_rotation = std::max(worst_rotation, error.tail<3>().norm());
+    EXPECT_LT(result.rms_angular_residual_rad, 1e-12) << "trial " << trial;
+    EXPECT_LE(result.iterations, PlanarPoseOptions{}.max_iterations);
+  }
+  EXPECT_LT(worst_rotation, 1e-9);
+  EXPECT_LT(worst_translation, 1e-9);
+  EXPECT_GT(beyond_90, 0) << "the fisheye views must include bearings beyond 90 degrees";
+  std::printf("exact: worst rotation error %.3g rad, translation %.3g m; widest bearing %.1f deg, %d bearings beyond 90 deg\n",
+              worst_rotation, worst_translation, widest_bearing / kDegree, beyond_90);
+}
+
+// With bearing noise of σ per tangent axis, the estimate's error δ is to first order Gaussian with
+// covariance σ²(JᵀJ)⁻¹ (J the stacked residual Jacobian at the truth), so δᵀJᵀJδ/σ² is χ²(6):
+// mean 6, and over 200 trials its sample mean lies within 6 ± 4·√(12/200) = 6 ± 0.98.
+TEST(PlanarPose, NoisyBearingsGiveErrorsAsTheLinearisedCovariancePredicts) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> distance(0.3, 2.0), view(0.0, 60.0 * kDegree);
+  std::uniform_real_distribution<double> fisheye_off_axis(40.0 * kDegree, 65.0 * kDegree);
+  const int trials = 200;
+  double chi_square_sum = 0.0, chi_square_max = 0.0, worst_rotation = 0.0, worst_translation = 0.0;
+  double rms_residual_sum = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const bool fisheye = trial % 2 == 1;
+    const Scene scene = view_board(rng, fisheye ? 0.3 + 0.2 * (trial % 5) / 4.0 : distance(rng), view(rng),
+                                   fisheye ? fisheye_off_axis(rng) : 0.0);
+    const PlanarPoseResult result = estimate_planar_pose(board_points(), noisy(scene.bearings, kBearingNoiseRad, rng));
+    ASSERT_TRUE(result.valid) << "trial " << trial << ": " << result.why_not;
+    Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+    const auto points = board_points();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto J = bearing_residual(scene.camera_from_target, points[i], scene.bearings[i]).jacobian;
+      information += J.transpose() * J;
+    }
+    const auto error = pose_error(scene.camera_from_target, result.camera_from_target);
+    const double chi_square = error.dot(information * error) / (kBearingNoiseRad * kBearingNoiseRad);
+    chi_square_sum += chi_square;
+    chi_square_max = std::max(chi_square_max, chi_square);
+    worst_rotation = std::max(worst_rotation, error.tail<3>().norm());
+    worst_translation = std::max(worst_translation, error.head<3>().norm());
+    rms_residual_sum += result.rms_angular_residual_rad;
+  }
+  const double chi_square_mean = chi_square_sum / trials;
+  std::printf("noisy: chi2 mean %.3f (expect 6), max %.2f; worst rotation %.3g deg, translation %.3g mm; "
+              "mean RMS residual %.3g rad (sigma*sqrt(2*(72-6)/72) = %.3g)\n",
+              chi_square_mean, chi_square_max, worst_rotation / kDegree, worst_translation * 1e3,
+              rms_residual_sum / trials, kBearingNoiseRad * std::sqrt(2.0 * 66.0 / 72.0));
+  EXPECT_NEAR(chi_square_mean, 6.0, 0.98);
+  EXPECT_LT(chi_square_max, 36.0);  // P(χ²(6) > 36) ≈ 3e-6 per trial
+  // The residual RMS estimates the noise: E|r|² = 2σ² (72 − 6)/72 per point, within 10 %.
+  EXPECT_NEAR(rms_residual_sum / trials, kBearingNoiseRad * std::sqrt(2.0 * 66.0 / 72.0), 0.1 * kBearingNoiseRad);
+}
+
+TEST(PlanarPose, ResidualJacobianMatchesCentralDifferences) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const SE3d T = test::random_se3(rng, 3.0, 1.0);
+    const Eigen::Vector3d p(0.8 * (rng() % 1000) / 1000.0, 0.8 * (rng() % 1000) / 1000.0, 0.0);
+    // A bearing near, not at, the point's direction: the residual is then not zero.
+    const Eigen::Vector3d b = (T.act(p).normalized() + 0.2 * test::random_unit_vector(rng)).normalized();
+    const auto numeric = test::manifold_fd([&](const SE3d& X) { return bearing_residual(X, p, b).residual; }, T);
+    EXPECT_TRUE(test::matrices_near(bearing_residual(T, p, b).jacobian, numeric, 1e-7, 1e-9)) << "trial " << trial;
+  }
+}
+
+TEST(PlanarPose, RejectsDegenerateAndMalformedInput) {
+  std::mt19937 rng(5);
+  const Scene scene = view_board(rng, 1.0, 30.0 * kDegree, 0.0);
+  const auto points = board_points();
+  using test::message_of;
+  const auto first = [](const std::vector<Eigen::Vector3d>& v, std::size_t n) {
+    return std::vector<Eigen::Vector3d>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n));
+  };
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(first(points, 3), first(scene.bearings, 3)); })
+                .find("3 correspondences; at least 4"),
+            std::string::npos);
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(points, first(scene.bearings, 35)); })
+                .find("36 target points but 35 bearings"),
+            std::string::npos);
+  // The first row of the board: six collinear points.
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(first(points, 6), first(scene.bearings, 6)); })
+                .find("collinear"),
+            std::string::npos);
+  // Four correspondences of which two repeat: three distinct points leave the pose open.
+  {
+    std::vector<Eigen::Vector3d> p{points[0], points[5], points[30], points[30]};
+    std::vector<Eigen::Vector3d> b{scene.bearings[0], scene.bearings[5], scene.bearings[30], scene.bearings[30]};
+    EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(p, b); }).find("do not determine"),
+              std::string::npos);
+  }
+  {
+    auto b = scene.bearings;
+    b[4].x() = std::nan("");
+    EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(points, b); }).find("bearing 4 = [nan"),
+              std::string::npos);
+    b[4] = 2.0 * scene.bearings[4];
+    EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(points, b); }).find("has norm 2"),
+              std::string::npos);
+  }
+  {
+    auto p = points;
+    p[7].y() = std::numeric_limits<double>::infinity();
+    EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(p, scene.bearings); }).find("target point 7"),
+              std::string::npos);
+    p = points;
+    p[9].z() = 0.01;
+    EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(p, scene.bearings); }).find("0.01"),
+              std::string::npos);
+  }
+}
+
+TEST(PlanarPose, ReportsPointsBehindTheCamera) {
+  std::mt19937 rng(9);
+  const Scene scene = view_board(rng, 1.0, 20.0 * kDegree, 0.0);
+  auto bearings = scene.bearings;
+  bearings[3] = -bearings[3];  // parallel to the ray, pointing away: cross(b, y) = 0 still holds
+  bearings[17] = -bearings[17];
+  const PlanarPoseResult result = estimate_planar_pose(board_points(), bearings);
+  EXPECT_FALSE(result.valid);
+  EXPECT_NE(result.why_not.find("2 of 36 target points lie behind"), std::string::npos) << result.why_not;
+  EXPECT_NE(result.why_not.find("point 3"), std::string::npos) << result.why_not;
+}
+
+}  // namespace
+}  // namespace liespline::calibration
