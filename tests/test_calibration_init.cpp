@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
 #include "test_support/exception_message.hpp"
 #include "test_support/manifold_fd.hpp"
@@ -214,6 +215,141 @@ TEST(PlanarPose, ReportsPointsBehindTheCamera) {
   EXPECT_FALSE(result.valid);
   EXPECT_NE(result.why_not.find("2 of 36 target points lie behind"), std::string::npos) << result.why_not;
   EXPECT_NE(result.why_not.find("point 3"), std::string::npos) << result.why_not;
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Camera-IMU rotation from angular rates.
+
+/// Body rates: per axis a sum of three sines, amplitudes 0.2-1 rad/s, frequencies 0.1-2 Hz.
+std::vector<Eigen::Vector3d> smooth_rates(std::mt19937& rng, int samples, double rate_hz) {
+  std::uniform_real_distribution<double> amplitude(0.2, 1.0), frequency(0.1, 2.0), phase(0.0, 2.0 * kPi);
+  double a[3][3], f[3][3], p[3][3];
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int m = 0; m < 3; ++m) a[axis][m] = amplitude(rng), f[axis][m] = frequency(rng), p[axis][m] = phase(rng);
+  }
+  std::vector<Eigen::Vector3d> rates;
+  for (int k = 0; k < samples; ++k) {
+    const double t = k / rate_hz;
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int m = 0; m < 3; ++m) w(axis) += a[axis][m] * std::sin(2.0 * kPi * f[axis][m] * t + p[axis][m]);
+    }
+    rates.push_back(w);
+  }
+  return rates;
+}
+
+TEST(CameraImuRotation, RecoversTheRotationAndBiasExactly) {
+  std::mt19937 rng(42);
+  for (const bool with_bias : {false, true}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const SO3d camera_from_imu = test::random_rotation(rng, 0.3 * (trial + 1));
+      const Eigen::Vector3d bias = with_bias ? test::random_vector<Eigen::Vector3d>(rng, 0.05) : Eigen::Vector3d::Zero();
+      const auto imu = smooth_rates(rng, 1000, 100.0);
+      std::vector<Eigen::Vector3d> camera;
+      for (const auto& w : imu) camera.push_back(camera_from_imu.act(w - bias));
+      const auto result = estimate_camera_imu_rotation(camera, imu, {.estimate_gyro_bias = with_bias});
+      ASSERT_TRUE(result.valid) << result.why_not;
+      EXPECT_LT((camera_from_imu.inverse() * result.camera_from_imu).log().norm(), 1e-12) << trial;
+      EXPECT_LT((result.gyro_bias - bias).norm(), 1e-12) << trial;
+      EXPECT_LT(result.rms_residual_rad_s, 1e-12);
+      EXPECT_GT(std::sqrt(result.rate_covariance_singular_values(0)), 0.1);
+    }
+  }
+}
+
+// Gyro noise n (σ per axis) on ω_i: to first order the error δ of R_c_i = R·Exp(δ) is Gaussian
+// with information Σ ω̃∧ᵀω̃∧/σ² (ω̃ the rates, centred when the bias is estimated, which decouples
+// it from δ), so δᵀ(Σ ω̃∧ᵀω̃∧)δ/σ² is χ²(3): over 100 trials its mean is 3 ± 4·√(6/100).
+TEST(CameraImuRotation, GyroNoiseGivesErrorsAsTheLinearisedCovariancePredicts) {
+  std::mt19937 rng(43);
+  const double sigma = 0.01;  // rad/s per axis and sample
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (const bool with_bias : {false, true}) {
+    const int trials = 100;
+    double chi_square_sum = 0.0, worst_angle = 0.0, rms_sum = 0.0, bias_chi_square_sum = 0.0;
+    for (int trial = 0; trial < trials; ++trial) {
+      const SO3d camera_from_imu = test::random_rotation(rng, 2.0);
+      const Eigen::Vector3d bias = with_bias ? test::random_vector<Eigen::Vector3d>(rng, 0.05) : Eigen::Vector3d::Zero();
+      const auto truth = smooth_rates(rng, 1000, 100.0);
+      std::vector<Eigen::Vector3d> camera, imu;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& w : truth) {
+        camera.push_back(camera_from_imu.act(w));
+        imu.push_back(w + bias + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+        mean += w / static_cast<double>(truth.size());
+      }
+      const auto result = estimate_camera_imu_rotation(camera, imu, {.estimate_gyro_bias = with_bias});
+      ASSERT_TRUE(result.valid) << result.why_not;
+      Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+      for (const auto& w : truth) {
+        const Eigen::Matrix3d W = SO3d::hat(with_bias ? Eigen::Vector3d(w - mean) : w);
+        information += W.transpose() * W;
+      }
+      const Eigen::Vector3d error = (camera_from_imu.inverse() * result.camera_from_imu).log();
+      chi_square_sum += error.dot(information * error) / (sigma * sigma);
+      worst_angle = std::max(worst_angle, error.norm());
+      rms_sum += result.rms_residual_rad_s;
+      // The bias is a mean of the noise to first order: σ²/N per axis.
+      bias_chi_square_sum += (result.gyro_bias - bias).squaredNorm() * truth.size() / (sigma * sigma);
+    }
+    // E|r|² = σ²(3N − p)/N with p = 3 or 6 parameters fitted to N = 1000 rate triples.
+    const double dof_left = with_bias ? 6.0 : 3.0;
+    std::printf("rotation (bias %s): chi2 mean %.3f (expect 3), worst error %.3g deg, mean RMS residual %.4g rad/s "
+                "(sigma*sqrt(3) = %.4g)\n",
+                with_bias ? "estimated" : "none", chi_square_sum / trials, worst_angle / kDegree, rms_sum / trials,
+                sigma * std::sqrt(3.0));
+    EXPECT_NEAR(chi_square_sum / trials, 3.0, 4.0 * std::sqrt(6.0 / trials));
+    EXPECT_NEAR(rms_sum / trials, sigma * std::sqrt((3000.0 - dof_left) / 1000.0), 0.02 * sigma);
+    if (with_bias) {
+      std::printf("  bias chi2 mean %.3f (expect 3)\n", bias_chi_square_sum / trials);
+      EXPECT_NEAR(bias_chi_square_sum / trials, 3.0, 4.0 * std::sqrt(6.0 / trials));
+    }
+  }
+}
+
+TEST(CameraImuRotation, RefusesRotationAboutOneAxisOnly) {
+  std::mt19937 rng(44);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  const SO3d camera_from_imu = test::random_rotation(rng, 1.0);
+  std::vector<Eigen::Vector3d> camera, imu;
+  for (const auto& w : smooth_rates(rng, 1000, 100.0)) {
+    const Eigen::Vector3d about_z(0.0, 0.0, w.z());  // yaw only: a turntable
+    camera.push_back(camera_from_imu.act(about_z));
+    imu.push_back(about_z + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  for (const bool with_bias : {false, true}) {
+    const auto result = estimate_camera_imu_rotation(camera, imu, {.estimate_gyro_bias = with_bias});
+    EXPECT_FALSE(result.valid);
+    EXPECT_NE(result.why_not.find("is not excited: rates RMS 0.00"), std::string::npos) << result.why_not;
+    EXPECT_NE(result.why_not.find("need at least 0.05 rad/s"), std::string::npos) << result.why_not;
+    // The unexcited axis lies in the x-y plane of the IMU.
+    EXPECT_LT(std::abs(result.rate_axes.col(0).z()), 0.1) << result.rate_axes;
+    EXPECT_LT(std::sqrt(result.rate_covariance_singular_values(1)), 0.01);
+    std::printf("refused: %s\n", result.why_not.c_str());
+  }
+}
+
+TEST(CameraImuRotation, RejectsMalformedInput) {
+  const std::vector<Eigen::Vector3d> three(3, Eigen::Vector3d(1.0, 2.0, 3.0));
+  using test::message_of;
+  EXPECT_NE(message_of<InvalidArgument>([&] {
+              estimate_camera_imu_rotation(three, std::vector<Eigen::Vector3d>(2, Eigen::Vector3d::Zero()));
+            }).find("3 camera rates but 2 IMU rates"),
+            std::string::npos);
+  EXPECT_NE(message_of<InvalidArgument>([&] {
+              estimate_camera_imu_rotation(std::vector<Eigen::Vector3d>(2), std::vector<Eigen::Vector3d>(2));
+            }).find("at least 3"),
+            std::string::npos);
+  auto bad = three;
+  bad[1].y() = std::nan("");
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_camera_imu_rotation(three, bad); }).find("rate pair 1"),
+            std::string::npos);
+  EXPECT_NE(message_of<InvalidArgument>([&] {
+              estimate_camera_imu_rotation(three, three, {.min_excitation_rad_s = -1.0});
+            }).find("min_excitation_rad_s"),
+            std::string::npos);
 }
 
 }  // namespace

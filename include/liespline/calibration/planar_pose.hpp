@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include "liespline/calibration/message_formatting.hpp"
 #include "liespline/core/errors.hpp"
 #include "liespline/groups/se3.hpp"
 #include "liespline/groups/so3.hpp"
@@ -70,13 +71,6 @@ inline Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& b) {
 
 inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-inline std::string vector_text(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-  return s.str();
 }
 
 inline void check_planar_pose_input(const std::vector<Eigen::Vector3d>& target_points,
