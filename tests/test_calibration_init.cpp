@@ -11,6 +11,7 @@
 
 #include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
+#include "liespline/calibration/time_offset_correlation.hpp"
 #include "test_support/exception_message.hpp"
 #include "test_support/manifold_fd.hpp"
 
@@ -349,6 +350,141 @@ TEST(CameraImuRotation, RejectsMalformedInput) {
   EXPECT_NE(message_of<InvalidArgument>([&] {
               estimate_camera_imu_rotation(three, three, {.min_excitation_rad_s = -1.0});
             }).find("min_excitation_rad_s"),
+            std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Time offset by cross-correlation of angular speeds.
+
+/// A smooth motion: per axis a sum of three sines (0.2-1 rad/s, 0.1-2 Hz), its speed |ω|(t).
+struct SmoothMotion {
+  double amplitude[3][3], frequency[3][3], phase[3][3];
+  explicit SmoothMotion(std::mt19937& rng) {
+    std::uniform_real_distribution<double> a(0.2, 1.0), f(0.1, 2.0), p(0.0, 2.0 * kPi);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int m = 0; m < 3; ++m) amplitude[axis][m] = a(rng), frequency[axis][m] = f(rng), phase[axis][m] = p(rng);
+    }
+  }
+  double speed(double t_s) const {
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int m = 0; m < 3; ++m) w(axis) += amplitude[axis][m] * std::sin(2.0 * kPi * frequency[axis][m] * t_s + phase[axis][m]);
+    }
+    return w.norm();
+  }
+};
+
+constexpr TimeNs kEpoch = 1'700'000'000'000'000'000;  // Unix-epoch-sized stamps: int64 throughout
+
+/// A signal stamped by a clock reading true time + clock_offset_ns, sampled every period_ns
+/// from its first stamp first_ns, for duration_s; optional white noise.
+std::vector<ScalarSample> sample_speed(const SmoothMotion& motion, TimeNs first_ns, TimeNs period_ns, double duration_s,
+                                       TimeNs clock_offset_ns, double noise_sigma, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, noise_sigma > 0.0 ? noise_sigma : 1.0);
+  std::vector<ScalarSample> samples;
+  for (TimeNs t = first_ns; t <= first_ns + seconds_to_ns(duration_s); t += period_ns) {
+    const double true_time_s = ns_to_seconds(t - clock_offset_ns - kEpoch);
+    samples.push_back({t, motion.speed(true_time_s) + (noise_sigma > 0.0 ? noise(rng) : 0.0)});
+  }
+  return samples;
+}
+
+TEST(TimeOffset, RecoversOffsetsBetweenA20HzCameraAndA200HzGyro) {
+  std::mt19937 rng(2020);
+  const SmoothMotion motion(rng);
+  double worst_clean = 0.0, worst_noisy = 0.0;
+  for (const double tau_ms : {-30.0, -3.7, 0.0, 12.25}) {
+    const TimeNs tau_ns = seconds_to_ns(tau_ms * 1e-3);
+    for (const double noise : {0.0, 0.01}) {
+      // Camera frames every 50 ms from the epoch; the IMU stamps t_imu = t_cam + τ, every 5 ms
+      // from a start 1.3 ms off the camera's grid, and begins earlier and ends later.
+      const auto camera = sample_speed(motion, kEpoch, 50'000'000, 30.0, 0, noise, rng);
+      const auto imu = sample_speed(motion, kEpoch - 1'000'000'000 + 1'300'000, 5'000'000, 32.0, tau_ns, noise, rng);
+      const TimeOffsetResult result = estimate_time_offset(camera, imu);
+      ASSERT_TRUE(result.valid) << result.why_not;
+      const double error_ms = (result.offset_s - tau_ms * 1e-3) * 1e3;
+      std::printf("tau %7.2f ms, noise %.2f rad/s: estimated %8.4f ms (error %+.4f ms), peak %.4f, grid %lld ns\n",
+                  tau_ms, noise, result.offset_s * 1e3, error_ms, result.peak_correlation,
+                  static_cast<long long>(result.grid_step_ns));
+      EXPECT_LT(std::abs(error_ms), 0.5);
+      EXPECT_EQ(result.offset_ns, std::llround(result.offset_s * 1e9));
+      EXPECT_EQ(result.grid_step_ns, 5'000'000);
+      EXPECT_GT(result.peak_correlation, 0.9);
+      (noise > 0.0 ? worst_noisy : worst_clean) = std::max(noise > 0.0 ? worst_noisy : worst_clean, std::abs(error_ms));
+    }
+  }
+  std::printf("worst error: %.4f ms clean, %.4f ms with noise\n", worst_clean, worst_noisy);
+}
+
+TEST(TimeOffset, RecoversTheOffsetFromJitteredStamps) {
+  std::mt19937 rng(77);
+  const SmoothMotion motion(rng);
+  const TimeNs tau_ns = 7'500'000;
+  auto camera = sample_speed(motion, kEpoch, 50'000'000, 30.0, 0, 0.0, rng);
+  auto imu = sample_speed(motion, kEpoch - 500'000'000, 5'000'000, 31.0, tau_ns, 0.0, rng);
+  // Stamps moved by up to ±5 ms (camera) and ±0.5 ms (IMU), each value taken at its new stamp.
+  std::uniform_int_distribution<TimeNs> camera_jitter(-5'000'000, 5'000'000), imu_jitter(-500'000, 500'000);
+  for (auto& s : camera) s.t_ns += camera_jitter(rng), s.value = motion.speed(ns_to_seconds(s.t_ns - kEpoch));
+  for (auto& s : imu) s.t_ns += imu_jitter(rng), s.value = motion.speed(ns_to_seconds(s.t_ns - tau_ns - kEpoch));
+  const TimeOffsetResult result = estimate_time_offset(camera, imu);
+  ASSERT_TRUE(result.valid) << result.why_not;
+  std::printf("jittered stamps: tau 7.5 ms estimated %.4f ms, grid %lld ns\n", result.offset_s * 1e3,
+              static_cast<long long>(result.grid_step_ns));
+  EXPECT_NEAR(result.offset_s, 7.5e-3, 0.5e-3);
+}
+
+TEST(TimeOffset, RefusesConstantPeriodicAndUnrelatedSignals) {
+  std::mt19937 rng(1);
+  const SmoothMotion motion(rng);
+  const auto imu = sample_speed(motion, kEpoch, 5'000'000, 20.0, 0, 0.0, rng);
+  std::vector<ScalarSample> still;
+  for (TimeNs t = kEpoch; t <= kEpoch + 20 * kNanosecondsPerSecond; t += 50'000'000) still.push_back({t, 0.7});
+  const TimeOffsetResult constant = estimate_time_offset(still, imu);
+  EXPECT_FALSE(constant.valid);
+  EXPECT_NE(constant.why_not.find("camera signal is constant"), std::string::npos) << constant.why_not;
+
+  // A pure 10 Hz oscillation repeats every 100 ms: within ±200 ms the peaks are alike.
+  std::vector<ScalarSample> camera_periodic, imu_periodic;
+  for (TimeNs t = kEpoch; t <= kEpoch + 20 * kNanosecondsPerSecond; t += 5'000'000) {
+    const double value = 1.0 + std::sin(2.0 * kPi * 10.0 * ns_to_seconds(t - kEpoch));
+    imu_periodic.push_back({t, value});
+    if ((t - kEpoch) % 25'000'000 == 0) camera_periodic.push_back({t, value});
+  }
+  const TimeOffsetResult periodic = estimate_time_offset(camera_periodic, imu_periodic);
+  EXPECT_FALSE(periodic.valid);
+  EXPECT_NE(periodic.why_not.find("is not distinct"), std::string::npos) << periodic.why_not;
+  std::printf("refused: %s\nrefused: %s\n", constant.why_not.c_str(), periodic.why_not.c_str());
+
+  // Unrelated motions: the peak stays far below 0.5.
+  std::mt19937 other_rng(99);
+  const SmoothMotion other(other_rng);
+  const TimeOffsetResult unrelated = estimate_time_offset(sample_speed(other, kEpoch, 50'000'000, 20.0, 0, 0.0, rng), imu);
+  EXPECT_FALSE(unrelated.valid);
+  EXPECT_NE(unrelated.why_not.find("below min_peak_correlation = 0.5"), std::string::npos) << unrelated.why_not;
+  std::printf("refused: %s\n", unrelated.why_not.c_str());
+}
+
+TEST(TimeOffset, RejectsMalformedInput) {
+  std::mt19937 rng(2);
+  const SmoothMotion motion(rng);
+  const auto imu = sample_speed(motion, kEpoch, 5'000'000, 5.0, 0, 0.0, rng);
+  auto camera = sample_speed(motion, kEpoch, 50'000'000, 5.0, 0, 0.0, rng);
+  using test::message_of;
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_time_offset({camera[0], camera[1]}, imu); }).find("at least 3"),
+            std::string::npos);
+  auto swapped = camera;
+  std::swap(swapped[4], swapped[5]);
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_time_offset(swapped, imu); }).find("camera sample 5"),
+            std::string::npos);
+  camera[2].value = std::nan("");
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_time_offset(camera, imu); }).find("has value nan"),
+            std::string::npos);
+  camera[2].value = 0.0;
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_time_offset(camera, imu, {.max_offset_ns = 0}); })
+                .find("max_offset_ns = 0"),
+            std::string::npos);
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_time_offset(camera, imu, {.max_offset_ns = 6'000'000}); })
+                .find("fewer than 2 grid steps"),
             std::string::npos);
 }
 
