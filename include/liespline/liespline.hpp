@@ -2,6 +2,9 @@
 // Umbrella header of the liespline core (header-only, depends on Eigen alone).
 #include "liespline/basis/basis_coefficients.hpp"
 #include "liespline/basis/blending_matrix.hpp"
+#include "liespline/calibration/camera_imu_rotation.hpp"
+#include "liespline/calibration/planar_pose.hpp"
+#include "liespline/calibration/time_offset_correlation.hpp"
 #include "liespline/core/errors.hpp"
 #include "liespline/core/time.hpp"
 #include "liespline/groups/lie_group.hpp"

@@ -27,7 +27,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "liespline/calibration/message_formatting.hpp"
+#include "liespline/calibration/input_checks.hpp"
 #include "liespline/core/errors.hpp"
 #include "liespline/groups/so3.hpp"
 
@@ -58,14 +58,9 @@ struct CameraImuRotationResult {
 inline CameraImuRotationResult estimate_camera_imu_rotation(const std::vector<Eigen::Vector3d>& camera_rates,
                                                             const std::vector<Eigen::Vector3d>& imu_rates,
                                                             const CameraImuRotationOptions& options = {}) {
-  if (camera_rates.size() != imu_rates.size()) {
-    throw InvalidArgument("camera-IMU rotation: " + std::to_string(camera_rates.size()) + " camera rates but " +
-                          std::to_string(imu_rates.size()) + " IMU rates; they must be at the same times");
-  }
-  if (camera_rates.size() < 3) {
-    throw InvalidArgument("camera-IMU rotation: " + std::to_string(camera_rates.size()) +
-                          " rate pairs; at least 3 are needed");
-  }
+  detail::check_paired_sizes({"camera-IMU rotation", "camera rates", "IMU rates", "they must be at the same times",
+                              "rate pairs"},
+                             camera_rates.size(), imu_rates.size(), 3);
   if (!std::isfinite(options.min_excitation_rad_s) || options.min_excitation_rad_s < 0.0) {
     throw InvalidArgument("camera-IMU rotation: min_excitation_rad_s = " + std::to_string(options.min_excitation_rad_s) +
                           " must be finite and >= 0");

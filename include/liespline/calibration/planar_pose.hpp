@@ -22,7 +22,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
-#include "liespline/calibration/message_formatting.hpp"
+#include "liespline/calibration/input_checks.hpp"
 #include "liespline/core/errors.hpp"
 #include "liespline/groups/se3.hpp"
 #include "liespline/groups/so3.hpp"
@@ -75,14 +75,8 @@ inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
 
 inline void check_planar_pose_input(const std::vector<Eigen::Vector3d>& target_points,
                                     const std::vector<Eigen::Vector3d>& bearings) {
-  if (target_points.size() != bearings.size()) {
-    throw InvalidArgument("planar pose: " + std::to_string(target_points.size()) + " target points but " +
-                          std::to_string(bearings.size()) + " bearings; they must correspond one to one");
-  }
-  if (target_points.size() < 4) {
-    throw InvalidArgument("planar pose: " + std::to_string(target_points.size()) +
-                          " correspondences; at least 4 are needed");
-  }
+  check_paired_sizes({"planar pose", "target points", "bearings", "they must correspond one to one", "correspondences"},
+                     target_points.size(), bearings.size(), 4);
   for (std::size_t i = 0; i < target_points.size(); ++i) {
     const Eigen::Vector3d& p = target_points[i];
     if (!p.allFinite() || !(std::abs(p.z()) <= kTargetPlaneTolerance)) {
