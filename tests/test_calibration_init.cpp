@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -117,6 +118,7 @@ TEST(PlanarPose, NoisyBearingsGiveErrorsAsTheLinearisedCovariancePredicts) {
   const int trials = 200;
   double chi_square_sum = 0.0, chi_square_max = 0.0, worst_rotation = 0.0, worst_translation = 0.0;
   double rms_residual_sum = 0.0;
+  int most_iterations = 0, total_iterations = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const bool fisheye = trial % 2 == 1;
     const Scene scene = view_board(rng, fisheye ? 0.3 + 0.2 * (trial % 5) / 4.0 : distance(rng), view(rng),
@@ -136,12 +138,17 @@ TEST(PlanarPose, NoisyBearingsGiveErrorsAsTheLinearisedCovariancePredicts) {
     worst_rotation = std::max(worst_rotation, error.tail<3>().norm());
     worst_translation = std::max(worst_translation, error.head<3>().norm());
     rms_residual_sum += result.rms_angular_residual_rad;
+    most_iterations = std::max(most_iterations, result.iterations);
+    total_iterations += result.iterations;
   }
   const double chi_square_mean = chi_square_sum / trials;
   std::printf("noisy: chi2 mean %.3f (expect 6), max %.2f; worst rotation %.3g deg, translation %.3g mm; "
               "mean RMS residual %.3g rad (sigma*sqrt(2*(72-6)/72) = %.3g)\n",
               chi_square_mean, chi_square_max, worst_rotation / kDegree, worst_translation * 1e3,
               rms_residual_sum / trials, kBearingNoiseRad * std::sqrt(2.0 * 66.0 / 72.0));
+  std::printf("noisy: Levenberg-Marquardt iterations: mean %.2f, at most %d\n",
+              static_cast<double>(total_iterations) / trials, most_iterations);
+  EXPECT_LT(most_iterations, PlanarPoseOptions{}.max_iterations) << "the refinement should converge, not run out";
   EXPECT_NEAR(chi_square_mean, 6.0, 0.98);
   EXPECT_LT(chi_square_max, 36.0);  // P(χ²(6) > 36) ≈ 3e-6 per trial
   // The residual RMS estimates the noise: E|r|² = 2σ² (72 − 6)/72 per point, within 10 %.
@@ -484,7 +491,11 @@ TEST(TimeOffset, RejectsMalformedInput) {
                 .find("max_offset_ns = 0"),
             std::string::npos);
   EXPECT_NE(message_of<InvalidArgument>([&] { estimate_time_offset(camera, imu, {.max_offset_ns = 6'000'000}); })
-                .find("fewer than 2 grid steps"),
+                .find("spans 1 grid steps of 5000000 ns; it must span from 2"),
+            std::string::npos);
+  EXPECT_NE(message_of<InvalidArgument>([&] {
+              estimate_time_offset(camera, imu, {.max_offset_ns = std::numeric_limits<TimeNs>::max(), .grid_step_ns = 1});
+            }).find("it must span from 2 to 100000000"),
             std::string::npos);
 }
 

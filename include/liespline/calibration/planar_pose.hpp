@@ -36,7 +36,10 @@ inline constexpr double kBearingUnitTolerance = 1e-6;
 
 struct PlanarPoseOptions {
   int max_iterations = 20;        ///< Levenberg–Marquardt iterations at most
-  double step_tolerance = 1e-12;  ///< stop once an accepted step |δ| is below this
+  double step_tolerance = 1e-12;  ///< stop once a step |δ| is below this
+  /// Stop once a step decreases (or would by the linear model) the cost by less than this
+  /// fraction: the pose is then within ~1e-6 of its noise-level uncertainty of the minimum.
+  double relative_cost_tolerance = 1e-12;
 };
 
 struct PlanarPoseResult {
@@ -228,16 +231,24 @@ inline PlanarPoseResult estimate_planar_pose(const std::vector<Eigen::Vector3d>&
     H_damped.diagonal() += damping * H.diagonal();
     const Eigen::Matrix<double, 6, 1> step = -H_damped.ldlt().solve(g);
     if (!step.allFinite()) break;
+    // The Gauss–Newton model's decrease: below the tolerance, nothing is left worth a step (with
+    // noise the residuals are not zero and convergence is linear, ending in rounding noise).
+    const double predicted_decrease = -(g.dot(step) + 0.5 * step.dot(H * step));
+    if (!(predicted_decrease > options.relative_cost_tolerance * cost)) break;
     const SE3d candidate = T * SE3d::exp(step);
     const double candidate_cost = cost_of(candidate);
     if (candidate_cost <= cost) {
+      const bool converged =
+          step.norm() < options.step_tolerance || cost - candidate_cost <= options.relative_cost_tolerance * cost;
       T = candidate;
       cost = candidate_cost;
       damping = std::max(damping * 0.1, 1e-12);
-      if (step.norm() < options.step_tolerance) break;
+      if (converged) break;
     } else {
+      // A tiny step that does not descend: the minimum to rounding; else a shorter step.
+      if (step.norm() < options.step_tolerance) break;
       damping *= 10.0;
-      if (damping > 1e8) break;  // no descent left: at the minimum to rounding
+      if (damping > 1e8) break;
     }
   }
   result.camera_from_target = T;

@@ -164,10 +164,12 @@ inline TimeOffsetResult estimate_time_offset(const std::vector<ScalarSample>& ca
                           ? options.grid_step_ns
                           : std::min(detail::median_spacing_ns(camera), detail::median_spacing_ns(imu));
   result.grid_step_ns = step;
+  constexpr TimeNs kMaxGridSamples = 100'000'000;  // 800 MB of doubles: surely a wrong step or range
   const TimeNs max_lag = options.max_offset_ns / step;
-  if (max_lag < 2) {
-    throw InvalidArgument("time offset: max_offset_ns = " + std::to_string(options.max_offset_ns) +
-                          " spans fewer than 2 grid steps of " + std::to_string(step) + " ns");
+  if (max_lag < 2 || max_lag > kMaxGridSamples) {
+    throw InvalidArgument("time offset: max_offset_ns = " + std::to_string(options.max_offset_ns) + " spans " +
+                          std::to_string(max_lag) + " grid steps of " + std::to_string(step) +
+                          " ns; it must span from 2 to " + std::to_string(kMaxGridSamples));
   }
   for (const auto* signal : {&camera, &imu}) {
     if (detail::is_constant(*signal)) {
@@ -184,7 +186,6 @@ inline TimeOffsetResult estimate_time_offset(const std::vector<ScalarSample>& ca
   const TimeNs j_lo = std::max(detail::ceil_div(detail::difference_ns(imu.front().t_ns, origin), step), -max_lag);
   const TimeNs j_hi =
       std::min(detail::floor_div(detail::difference_ns(imu.back().t_ns, origin), step), camera_count - 1 + max_lag);
-  constexpr TimeNs kMaxGridSamples = 100'000'000;  // 800 MB of doubles: surely a wrong step
   if (camera_count > kMaxGridSamples || j_hi - j_lo + 1 > kMaxGridSamples) {
     throw InvalidArgument("time offset: a grid step of " + std::to_string(step) + " ns over these signals needs more than " +
                           std::to_string(kMaxGridSamples) + " samples; choose a larger grid_step_ns");
