@@ -117,14 +117,19 @@ TEST(PlanarPose, NoisyBearingsGiveErrorsAsTheLinearisedCovariancePredicts) {
   std::uniform_real_distribution<double> fisheye_off_axis(40.0 * kDegree, 65.0 * kDegree);
   const int trials = 200;
   double chi_square_sum = 0.0, chi_square_max = 0.0, worst_rotation = 0.0, worst_translation = 0.0;
+  double linear_chi_square_sum = 0.0;  // the linear estimate alone: not optimal, so larger
   double rms_residual_sum = 0.0;
   int most_iterations = 0, total_iterations = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const bool fisheye = trial % 2 == 1;
     const Scene scene = view_board(rng, fisheye ? 0.3 + 0.2 * (trial % 5) / 4.0 : distance(rng), view(rng),
                                    fisheye ? fisheye_off_axis(rng) : 0.0);
-    const PlanarPoseResult result = estimate_planar_pose(board_points(), noisy(scene.bearings, kBearingNoiseRad, rng));
+    const auto bearings = noisy(scene.bearings, kBearingNoiseRad, rng);
+    const PlanarPoseResult result = estimate_planar_pose(board_points(), bearings);
     ASSERT_TRUE(result.valid) << "trial " << trial << ": " << result.why_not;
+    const PlanarPoseResult linear = estimate_planar_pose(board_points(), bearings, {.max_iterations = 0});
+    ASSERT_TRUE(linear.valid) << "trial " << trial << ": " << linear.why_not;
+    EXPECT_LE(result.rms_angular_residual_rad, linear.rms_angular_residual_rad * (1.0 + 1e-12));
     Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
     const auto points = board_points();
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -134,6 +139,8 @@ TEST(PlanarPose, NoisyBearingsGiveErrorsAsTheLinearisedCovariancePredicts) {
     const auto error = pose_error(scene.camera_from_target, result.camera_from_target);
     const double chi_square = error.dot(information * error) / (kBearingNoiseRad * kBearingNoiseRad);
     chi_square_sum += chi_square;
+    const auto linear_error = pose_error(scene.camera_from_target, linear.camera_from_target);
+    linear_chi_square_sum += linear_error.dot(information * linear_error) / (kBearingNoiseRad * kBearingNoiseRad);
     chi_square_max = std::max(chi_square_max, chi_square);
     worst_rotation = std::max(worst_rotation, error.tail<3>().norm());
     worst_translation = std::max(worst_translation, error.head<3>().norm());
@@ -150,6 +157,8 @@ TEST(PlanarPose, NoisyBearingsGiveErrorsAsTheLinearisedCovariancePredicts) {
               static_cast<double>(total_iterations) / trials, most_iterations);
   EXPECT_LT(most_iterations, PlanarPoseOptions{}.max_iterations) << "the refinement should converge, not run out";
   EXPECT_NEAR(chi_square_mean, 6.0, 0.98);
+  std::printf("noisy: the linear estimate alone has chi2 mean %.2f\n", linear_chi_square_sum / trials);
+  EXPECT_GT(linear_chi_square_sum / trials, 1.5 * chi_square_mean) << "the refinement should matter";
   EXPECT_LT(chi_square_max, 36.0);  // P(χ²(6) > 36) ≈ 3e-6 per trial
   // The residual RMS estimates the noise: E|r|² = 2σ² (72 − 6)/72 per point, within 10 %.
   EXPECT_NEAR(rms_residual_sum / trials, kBearingNoiseRad * std::sqrt(2.0 * 66.0 / 72.0), 0.1 * kBearingNoiseRad);
@@ -201,6 +210,9 @@ TEST(PlanarPose, RejectsDegenerateAndMalformedInput) {
     EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(points, b); }).find("has norm 2"),
               std::string::npos);
   }
+  EXPECT_NE(message_of<InvalidArgument>([&] { estimate_planar_pose(points, scene.bearings, {.max_iterations = -1}); })
+                .find("max_iterations = -1"),
+            std::string::npos);
   {
     auto p = points;
     p[7].y() = std::numeric_limits<double>::infinity();

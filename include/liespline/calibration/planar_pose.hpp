@@ -35,7 +35,7 @@ inline constexpr double kTargetPlaneTolerance = 1e-9;
 inline constexpr double kBearingUnitTolerance = 1e-6;
 
 struct PlanarPoseOptions {
-  int max_iterations = 20;        ///< Levenberg–Marquardt iterations at most
+  int max_iterations = 20;        ///< Levenberg–Marquardt iterations at most (0: the linear estimate)
   double step_tolerance = 1e-12;  ///< stop once a step |δ| is below this
   /// Stop once a step decreases (or would by the linear model) the cost by less than this
   /// fraction: the pose is then within ~1e-6 of its noise-level uncertainty of the minimum.
@@ -203,6 +203,13 @@ inline PlanarPoseResult estimate_planar_pose(const std::vector<Eigen::Vector3d>&
                                              const std::vector<Eigen::Vector3d>& bearings,
                                              const PlanarPoseOptions& options = {}) {
   detail::check_planar_pose_input(target_points, bearings);
+  if (options.max_iterations < 0 || !(options.step_tolerance >= 0.0) || !(options.relative_cost_tolerance >= 0.0)) {
+    std::ostringstream msg;
+    msg << "planar pose: options out of range (max_iterations = " << options.max_iterations
+        << " must be >= 0, step_tolerance = " << options.step_tolerance
+        << " >= 0, relative_cost_tolerance = " << options.relative_cost_tolerance << " >= 0)";
+    throw InvalidArgument(msg.str());
+  }
   PlanarPoseResult result;
   SE3d T = detail::linear_planar_pose(target_points, bearings);
 
