@@ -408,7 +408,7 @@ std::vector<ScalarSample> sample_speed(const SmoothMotion& motion, TimeNs first_
   return samples;
 }
 
-TEST(TimeOffset, RecoversOffsetsBetweenA20HzCameraAndA200HzGyro) {
+TEST(TimeOffsetCorrelation, RecoversOffsetsBetweenA20HzCameraAndA200HzGyro) {
   std::mt19937 rng(2020);
   const SmoothMotion motion(rng);
   double worst_clean = 0.0, worst_noisy = 0.0;
@@ -435,7 +435,7 @@ TEST(TimeOffset, RecoversOffsetsBetweenA20HzCameraAndA200HzGyro) {
   std::printf("worst error: %.4f ms clean, %.4f ms with noise\n", worst_clean, worst_noisy);
 }
 
-TEST(TimeOffset, RecoversTheOffsetFromJitteredStamps) {
+TEST(TimeOffsetCorrelation, RecoversTheOffsetFromJitteredStamps) {
   std::mt19937 rng(77);
   const SmoothMotion motion(rng);
   const TimeNs tau_ns = 7'500'000;
@@ -452,7 +452,7 @@ TEST(TimeOffset, RecoversTheOffsetFromJitteredStamps) {
   EXPECT_NEAR(result.offset_s, 7.5e-3, 0.5e-3);
 }
 
-TEST(TimeOffset, RefusesConstantPeriodicAndUnrelatedSignals) {
+TEST(TimeOffsetCorrelation, RefusesConstantPeriodicAndUnrelatedSignals) {
   std::mt19937 rng(1);
   const SmoothMotion motion(rng);
   const auto imu = sample_speed(motion, kEpoch, 5'000'000, 20.0, 0, 0.0, rng);
@@ -483,7 +483,7 @@ TEST(TimeOffset, RefusesConstantPeriodicAndUnrelatedSignals) {
   std::printf("refused: %s\n", unrelated.why_not.c_str());
 }
 
-TEST(TimeOffset, RejectsMalformedInput) {
+TEST(TimeOffsetCorrelation, RejectsMalformedInput) {
   std::mt19937 rng(2);
   const SmoothMotion motion(rng);
   const auto imu = sample_speed(motion, kEpoch, 5'000'000, 5.0, 0, 0.0, rng);
