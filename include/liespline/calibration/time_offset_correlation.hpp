@@ -9,10 +9,13 @@
 // Method: both signals are resampled by linear interpolation onto one grid (origin the first
 // camera time, step the finer signal's median spacing unless given); for every lag L in
 // [−max_offset, +max_offset] (in grid steps) the normalised (Pearson) correlation of c_k and
-// i_{k+L} is taken over their overlap; the best lag is refined by the parabola through it and its
-// neighbours. Refused (valid = false, why_not says why) when a signal is constant, the peak is
-// below min_peak_correlation or lies at the edge of the lag range, or another local maximum more
-// than peak_separation_steps away reaches max_second_peak_ratio of it (a periodic motion).
+// i_{k+L} is taken over their overlap (lags overlapping less than half of the camera grid are
+// skipped); the best lag is refined by the parabola through it and its neighbours. Refused
+// (valid = false, why_not says why) when a signal is constant, the IMU covers less than half of
+// the camera grid, the peak is below min_peak_correlation or lies at the edge of the lag range,
+// or another local maximum more than peak_separation_steps away reaches max_second_peak_ratio of
+// it (a periodic motion). The error grows as the camera signal gets sparse (aliasing): evaluate a
+// camera spline densely rather than at the frame times only (docs/calibration.md has numbers).
 
 #include <algorithm>
 #include <cmath>
