@@ -88,6 +88,7 @@ if(TARGET liespline::ceres)
   liespline_add_test(test_residuals liespline::ceres LABEL fit)
   target_include_directories(test_residuals PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   liespline_add_test(test_imu_residuals liespline::ceres LABEL fit)
+  liespline_add_test(test_corner_residuals liespline::ceres LABEL fit)
   liespline_add_test(test_residuals_solve liespline::ceres GTest::gmock LABEL fit)
   liespline_add_test(test_segment_batch liespline::ceres LABEL fit)
   # The benchmark's simulated trajectory-estimation experiment (bench/), at reduced size.

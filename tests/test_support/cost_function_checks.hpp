@@ -82,12 +82,14 @@ inline Evaluation evaluate(const ceres::CostFunction& cost, const Blocks& blocks
   return out;
 }
 
-/// Central difference of the residual along each tangent direction of each block.
+/// Central difference of the residual along each tangent direction of each block, with step
+/// steps[b] in block b (1e-6 for blocks without one).
 inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFunction& cost, const Blocks& blocks,
-                                                            double h = 1e-6) {
+                                                            const std::vector<double>& steps = {}) {
   const int n = cost.num_residuals();
   std::vector<DynamicMatrix> out;
   for (std::size_t b = 0; b < blocks.values.size(); ++b) {
+    const double h = b < steps.size() ? steps[b] : 1e-6;
     const auto& manifold = *blocks.manifolds[b];
     DynamicMatrix J(n, manifold.TangentSize());
     for (int i = 0; i < manifold.TangentSize(); ++i) {
@@ -113,9 +115,10 @@ inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFun
 enum class Autodiff { kDynamic, kFixedSize, kNone };
 
 /// The checks of the file comment, for one residual at one set of blocks.
-/// The twin is a template argument so that only the chosen one is instantiated.
+/// The twin is a template argument so that only the chosen one is instantiated. `steps` are the
+/// central differences' steps per block (numeric_tangent_jacobians).
 template <Autodiff Twin = Autodiff::kDynamic, ResidualDefinition Residual>
-void expect_consistent(const Residual& residual, const Blocks& blocks) {
+void expect_consistent(const Residual& residual, const Blocks& blocks, const std::vector<double>& steps = {}) {
   const auto analytic = make_analytic_cost_function(residual);
   ASSERT_EQ(analytic->parameter_block_sizes().size(), blocks.values.size());
   const Evaluation a = evaluate(*analytic, blocks);
@@ -134,7 +137,7 @@ void expect_consistent(const Residual& residual, const Blocks& blocks) {
   const auto p = blocks.pointers();
   ASSERT_TRUE(analytic->Evaluate(p.data(), plain.data(), nullptr));
   EXPECT_TRUE(matrices_near(plain, a.residual, 0.0, 1e-12 * residual_scale)) << "residual without Jacobians";
-  const auto numeric = numeric_tangent_jacobians(*analytic, blocks);
+  const auto numeric = numeric_tangent_jacobians(*analytic, blocks, steps);
   for (std::size_t b = 0; b < blocks.values.size(); ++b) {
     const double scale = std::max(1.0, a.tangent_jacobians[b].cwiseAbs().maxCoeff());
     if (d) {

@@ -36,7 +36,7 @@ template <class Derived, class Model, PoseNeeds Needs, int Residuals, class Extr
 class PoseModelResidual {
  protected:
   static constexpr PoseNeeds kNeeds = PoseNeeds{Needs.rotation, Needs.angular_velocity, Needs.position,
-                                                Needs.linear_acceleration, Options.estimate_time_offset};
+                                                Needs.linear_acceleration, Needs.time || Options.estimate_time_offset};
   using Trajectory = typename Model::template Layout<kNeeds>;
 
  public:
@@ -76,13 +76,15 @@ class PoseModelResidual {
     if constexpr (Options.estimate_time_offset) return detail::evaluation_u(at_, p[kTimeOffsetBlock]);
     else return T(at_.u);
   }
+  // Derived may define its own evaluation_u (a corner's rolling-shutter row time); else this one.
   template <class T>
   PoseKinematics<T> kinematics(const T* const* p) const {
-    return Model::template kinematics<kNeeds>(p, evaluation_u(p), T(at_.inv_dt));
+    return Model::template kinematics<kNeeds>(p, derived().evaluation_u(p), T(at_.inv_dt));
   }
   auto kinematics_with_jacobians(const Segment& segment, const double* const* p) const {
-    return Model::template kinematics_with_jacobians<kNeeds>(segment, evaluation_u(p), at_.inv_dt);
+    return Model::template kinematics_with_jacobians<kNeeds>(segment, derived().evaluation_u(p), at_.inv_dt);
   }
+  const Derived& derived() const { return static_cast<const Derived&>(*this); }
   /// r = W·e for any scalar.
   template <class T>
   void weigh(const Eigen::Matrix<T, Residuals, 1>& e, T* r) const {

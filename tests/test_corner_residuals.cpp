@@ -1,0 +1,168 @@
+// Reprojection (corner) residuals: analytic Jacobians against central differences on the manifold
+// of every block and against the autodiff twin (one order per pose model), both pose models, every
+// camera model, with extrinsics, target pose, intrinsics, rolling-shutter line delay and camera
+// time offset estimated or fixed; near-identity and large rotations; at both ends of a segment.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "liespline/camera/camera_models.hpp"
+#include "liespline/optimisation/residuals/corner_residual.hpp"
+#include "test_support/residual_test_helpers.hpp"
+
+namespace liespline {
+namespace {
+
+using test::Blocks;
+using test::expect_consistent;
+using test::random_blocks;
+using test::random_weight;
+
+template <class Model>
+class CornerResiduals : public ::testing::Test {};
+TYPED_TEST_SUITE(CornerResiduals, test::PoseModels);
+
+// Intrinsics of a 512 × 512 camera per model, in Kalibr's order, with mild distortion.
+template <class Camera>
+Eigen::Matrix<double, Camera::kParameterCount, 1> test_intrinsics();
+
+// The trajectory's pose at the residual's evaluation time, from the trajectory blocks.
+template <class Residual, class Model>
+SE3d trajectory_pose(const Blocks& blocks, double u, double inv_dt) {
+  constexpr PoseNeeds kNeeds{.rotation = true, .position = true};
+  const auto pointers = blocks.pointers();
+  const PoseKinematics<double> k = Model::template kinematics<kNeeds>(pointers.data(), u, inv_dt);
+  return SE3d(k.rotation, k.position);
+}
+
+// One configuration of the checks: camera, options, and how far the control points turn.
+template <class Model, class Camera, CameraResidualOptions Options>
+void check_corner_residual(std::mt19937& rng, double rotation_scale, double u) {
+  using Residual = CornerResidual<Model, Camera, Options>;
+  using Layout = typename Residual::Layout;
+  Blocks blocks = random_blocks<Layout>(rng);
+  // Control points: random rotations of the given size around a rig 1 m above the target.
+  for (int b = 0; b < Residual::kTrajectoryBlocks; ++b) {
+    auto& v = blocks.values[static_cast<std::size_t>(b)];
+    if (v.size() == 7 || v.size() == 4) {
+      const SO3d R = test::random_rotation(rng, rotation_scale);
+      for (int c = 0; c < 4; ++c) v[static_cast<std::size_t>(c)] = R.parameters()[c];
+    }
+  }
+  const SegmentLocation at{3, u, 25.0};  // Δt = 40 ms
+  CameraCalibration<Camera> fixed;
+  fixed.camera_from_imu = SE3d(test::random_rotation(rng, 0.3), Eigen::Vector3d(0.05, -0.02, 0.01));
+  fixed.world_from_target = SE3d(test::random_rotation(rng, 0.2), Eigen::Vector3d(0.1, 0.0, -0.05));
+  fixed.intrinsics = test_intrinsics<Camera>();
+  fixed.line_delay_s = 2e-5;
+  double tau = 0.0, line_delay = fixed.line_delay_s;
+  const double row = 300.0;
+  if constexpr (Options.estimate_extrinsics) {
+    const auto p = fixed.camera_from_imu.parameters();
+    blocks.values[Residual::kExtrinsicsBlock].assign(p.data(), p.data() + 7);
+  }
+  if constexpr (Options.estimate_target_pose) {
+    const auto p = fixed.world_from_target.parameters();
+    blocks.values[Residual::kTargetPoseBlock].assign(p.data(), p.data() + 7);
+  }
+  if constexpr (Options.estimate_intrinsics) {
+    blocks.values[Residual::kIntrinsicsBlock].assign(fixed.intrinsics.data(),
+                                                     fixed.intrinsics.data() + Camera::kParameterCount);
+  }
+  if constexpr (Options.estimate_line_delay) {
+    line_delay = 2.4e-5;
+    blocks.values[Residual::kLineDelayBlock] = {line_delay};
+  }
+  if constexpr (Options.estimate_time_offset) {
+    tau = 0.004;
+    blocks.values[Residual::kTimeOffsetBlock] = {tau};
+  }
+  // The corner where the camera sees it about 1 m ahead, slightly off the axis.
+  const double evaluation_u = u + (tau + (Options.estimate_line_delay ? row * (line_delay - fixed.line_delay_s) : 0.0)) *
+                                      at.inv_dt;
+  const SE3d T_w_i = trajectory_pose<Residual, Model>(blocks, evaluation_u, at.inv_dt);
+  const Eigen::Vector3d p_c = Eigen::Vector3d(0.15, -0.1, 1.0) + 0.05 * test::random_vector<Eigen::Vector3d>(rng);
+  const Eigen::Vector3d corner = (fixed.world_from_target.inverse() * T_w_i * fixed.camera_from_imu.inverse()).act(p_c);
+  const Eigen::Vector2d measured(260.0, 240.0);
+  const Residual residual(at, corner, measured, random_weight<2>(rng), fixed, row);
+  // Central-difference steps per block. The pixels are ~300, so each residual carries a round-off
+  // of ~1e-13 px and a step h adds ~1e-13/h to the difference: at a segment's end a control point's
+  // Jacobian can be ~1e-4 px/rad, which needs h = 1e-5 for the trajectory (the truncation error,
+  // ∝ h², stays far below). A step of 1e-6 s/row in the line delay would move the time by 0.3 ms
+  // at row 300 (truncation error 5e-5 relative); 1e-9 s/row moves it by 0.3 µs, like the τ step.
+  std::vector<double> steps(static_cast<std::size_t>(Layout::count), 1e-6);
+  std::fill_n(steps.begin(), Residual::kTrajectoryBlocks, 1e-5);
+  if constexpr (Options.estimate_line_delay) steps[Residual::kLineDelayBlock] = 1e-9;
+  expect_consistent<test::autodiff_twin_for<Model>>(residual, blocks, steps);
+}
+
+template <class Model, CameraResidualOptions Options>
+void check_every_camera(std::mt19937& rng, double rotation_scale, double u) {
+  CameraModelTypes::for_each([&]<class Camera>() {
+    SCOPED_TRACE(std::string(Camera::kCameraModel) + "-" + std::string(Camera::kDistortionModel));
+    check_corner_residual<Model, Camera, Options>(rng, rotation_scale, u);
+  });
+}
+
+constexpr CameraResidualOptions kEverything{.estimate_extrinsics = true, .estimate_target_pose = true,
+                                            .estimate_intrinsics = true, .estimate_line_delay = true,
+                                            .estimate_time_offset = true};
+constexpr CameraResidualOptions kCalibration{};  // T_c_i and τ_c: the Table 3 setting
+constexpr CameraResidualOptions kTrajectoryOnly{.estimate_extrinsics = false, .estimate_time_offset = false};
+
+TYPED_TEST(CornerResiduals, EveryBlockEveryCameraModel) {
+  std::mt19937 rng(41);
+  check_every_camera<TypeParam, kEverything>(rng, 0.5, 0.37);
+  check_every_camera<TypeParam, kCalibration>(rng, 0.5, 0.81);
+  check_every_camera<TypeParam, kTrajectoryOnly>(rng, 0.5, 0.55);
+}
+
+TYPED_TEST(CornerResiduals, NearIdentityAndLargeRotationsAtSegmentEnds) {
+  std::mt19937 rng(43);
+  for (const double u : {0.0, 1.0 - 1e-9}) {
+    check_every_camera<TypeParam, kEverything>(rng, 1e-7, u);  // control points within 1e-7 rad of each other
+    check_every_camera<TypeParam, kEverything>(rng, 2.5, u);   // and apart by up to 2.5 rad
+  }
+}
+
+// A corner behind the camera is refused (Ceres rejects the step), never a NaN residual.
+TEST(CornerResidual, BehindTheCameraReturnsFalse) {
+  using Camera = PinholeRadtanCamera;
+  using Residual = CornerResidual<SplitPoseModel<4>, Camera, kTrajectoryOnly>;
+  std::mt19937 rng(47);
+  Blocks blocks = random_blocks<Residual::Layout>(rng);
+  CameraCalibration<Camera> fixed;
+  fixed.intrinsics = test_intrinsics<Camera>();
+  const SegmentLocation at{3, 0.5, 25.0};
+  const SE3d T_w_i = trajectory_pose<Residual, SplitPoseModel<4>>(blocks, at.u, at.inv_dt);
+  const Eigen::Vector3d corner = T_w_i.act(Eigen::Vector3d(0.1, 0.1, -1.0));
+  const Residual residual(at, corner, Eigen::Vector2d(10, 10), SqrtInformation<2>::Identity(), fixed);
+  const auto p = blocks.pointers();
+  double r[2] = {0, 0};
+  EXPECT_FALSE(residual(p.data(), r));
+  Eigen::Matrix<double, 2, Residual::Layout::tangent_size> J;
+  EXPECT_FALSE(residual.evaluate_with_jacobians(p.data(), r, J));
+}
+
+template <class Camera>
+Eigen::Matrix<double, Camera::kParameterCount, 1> test_intrinsics() {
+  Eigen::Matrix<double, Camera::kParameterCount, 1> p;
+  const std::string_view model = Camera::kCameraModel, distortion = Camera::kDistortionModel;
+  Eigen::VectorXd projection;
+  if (model == "pinhole") projection = Eigen::Vector4d(300.0, 310.0, 255.0, 250.0);
+  if (model == "omni") projection = (Eigen::VectorXd(5) << 0.9, 600.0, 610.0, 255.0, 250.0).finished();
+  if (model == "ds") projection = (Eigen::VectorXd(6) << -0.2, 0.6, 190.0, 191.0, 255.0, 256.0).finished();
+  if (model == "eucm") projection = (Eigen::VectorXd(6) << 0.6, 1.1, 250.0, 251.0, 255.0, 256.0).finished();
+  Eigen::VectorXd coefficients(0);
+  if (distortion == "radtan") coefficients = Eigen::Vector4d(-0.28, 0.07, 2e-4, 1.8e-5);
+  if (distortion == "equidistant") coefficients = Eigen::Vector4d(0.02, -0.01, 0.004, -0.001);
+  EXPECT_EQ(projection.size() + coefficients.size(), Camera::kParameterCount);
+  p << projection, coefficients;
+  return p;
+}
+
+}  // namespace
+}  // namespace liespline
