@@ -3,6 +3,7 @@
 // camera model, with extrinsics, target pose, intrinsics, rolling-shutter line delay and camera
 // time offset estimated or fixed; near-identity and large rotations; at both ends of a segment.
 
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 
 #include "liespline/camera/camera_models.hpp"
 #include "liespline/optimisation/residuals/corner_residual.hpp"
+#include "liespline/optimisation/residuals/segment_batch.hpp"
 #include "test_support/residual_test_helpers.hpp"
 
 namespace liespline {
@@ -38,65 +40,82 @@ SE3d trajectory_pose(const Blocks& blocks, double u, double inv_dt) {
   return SE3d(k.rotation, k.position);
 }
 
+// Parameter blocks around a rig looking at corners about 1 m ahead, the fixed calibration, and
+// corners placed where the camera sees them: control points turned by random rotations of a
+// given size, at normalised time u of segment 3 (Δt = 40 ms).
+template <class Model, class Camera, CameraResidualOptions Options>
+struct CornerScene {
+  using Residual = CornerResidual<Model, Camera, Options>;
+  using Layout = typename Residual::Layout;
+  static constexpr double kRow = 300.0;
+
+  CornerScene(std::mt19937& rng, double rotation_scale, double u) : blocks(random_blocks<Layout>(rng)), at{3, u, 25.0} {
+    for (int b = 0; b < Residual::kTrajectoryBlocks; ++b) {
+      auto& v = blocks.values[static_cast<std::size_t>(b)];
+      if (v.size() == 7 || v.size() == 4) {
+        const SO3d R = test::random_rotation(rng, rotation_scale);
+        for (int c = 0; c < 4; ++c) v[static_cast<std::size_t>(c)] = R.parameters()[c];
+      }
+    }
+    fixed.camera_from_imu = SE3d(test::random_rotation(rng, 0.3), Eigen::Vector3d(0.05, -0.02, 0.01));
+    fixed.world_from_target = SE3d(test::random_rotation(rng, 0.2), Eigen::Vector3d(0.1, 0.0, -0.05));
+    fixed.intrinsics = test_intrinsics<Camera>();
+    fixed.line_delay_s = 2e-5;
+    double tau = 0.0, line_delay = fixed.line_delay_s;
+    if constexpr (Options.estimate_extrinsics) {
+      const auto p = fixed.camera_from_imu.parameters();
+      blocks.values[Residual::kExtrinsicsBlock].assign(p.data(), p.data() + 7);
+    }
+    if constexpr (Options.estimate_target_pose) {
+      const auto p = fixed.world_from_target.parameters();
+      blocks.values[Residual::kTargetPoseBlock].assign(p.data(), p.data() + 7);
+    }
+    if constexpr (Options.estimate_intrinsics) {
+      blocks.values[Residual::kIntrinsicsBlock].assign(fixed.intrinsics.data(),
+                                                       fixed.intrinsics.data() + Camera::kParameterCount);
+    }
+    if constexpr (Options.estimate_line_delay) {
+      line_delay = 2.4e-5;
+      blocks.values[Residual::kLineDelayBlock] = {line_delay};
+    }
+    if constexpr (Options.estimate_time_offset) {
+      tau = 0.004;
+      blocks.values[Residual::kTimeOffsetBlock] = {tau};
+    }
+    const double moved = tau + (Options.estimate_line_delay ? kRow * (line_delay - fixed.line_delay_s) : 0.0);
+    imu_pose = trajectory_pose<Residual, Model>(blocks, u + moved * at.inv_dt, at.inv_dt);
+  }
+
+  /// A corner the camera sees at p_c ≈ (0.15, −0.1, 1) m (± 5 cm), measured at `measured`.
+  Residual corner(std::mt19937& rng, const Eigen::Vector2d& measured) const {
+    const Eigen::Vector3d p_c = Eigen::Vector3d(0.15, -0.1, 1.0) + 0.05 * test::random_vector<Eigen::Vector3d>(rng);
+    const Eigen::Vector3d corner =
+        (fixed.world_from_target.inverse() * imu_pose * fixed.camera_from_imu.inverse()).act(p_c);
+    return Residual(at, corner, measured, random_weight<2>(rng), fixed, kRow);
+  }
+
+  Blocks blocks;
+  SegmentLocation at;
+  CameraCalibration<Camera> fixed;
+  SE3d imu_pose;
+};
+
 // One configuration of the checks: camera, options, and how far the control points turn.
 template <class Model, class Camera, CameraResidualOptions Options>
 void check_corner_residual(std::mt19937& rng, double rotation_scale, double u) {
-  using Residual = CornerResidual<Model, Camera, Options>;
-  using Layout = typename Residual::Layout;
-  Blocks blocks = random_blocks<Layout>(rng);
-  // Control points: random rotations of the given size around a rig 1 m above the target.
-  for (int b = 0; b < Residual::kTrajectoryBlocks; ++b) {
-    auto& v = blocks.values[static_cast<std::size_t>(b)];
-    if (v.size() == 7 || v.size() == 4) {
-      const SO3d R = test::random_rotation(rng, rotation_scale);
-      for (int c = 0; c < 4; ++c) v[static_cast<std::size_t>(c)] = R.parameters()[c];
-    }
-  }
-  const SegmentLocation at{3, u, 25.0};  // Δt = 40 ms
-  CameraCalibration<Camera> fixed;
-  fixed.camera_from_imu = SE3d(test::random_rotation(rng, 0.3), Eigen::Vector3d(0.05, -0.02, 0.01));
-  fixed.world_from_target = SE3d(test::random_rotation(rng, 0.2), Eigen::Vector3d(0.1, 0.0, -0.05));
-  fixed.intrinsics = test_intrinsics<Camera>();
-  fixed.line_delay_s = 2e-5;
-  double tau = 0.0, line_delay = fixed.line_delay_s;
-  const double row = 300.0;
-  if constexpr (Options.estimate_extrinsics) {
-    const auto p = fixed.camera_from_imu.parameters();
-    blocks.values[Residual::kExtrinsicsBlock].assign(p.data(), p.data() + 7);
-  }
-  if constexpr (Options.estimate_target_pose) {
-    const auto p = fixed.world_from_target.parameters();
-    blocks.values[Residual::kTargetPoseBlock].assign(p.data(), p.data() + 7);
-  }
-  if constexpr (Options.estimate_intrinsics) {
-    blocks.values[Residual::kIntrinsicsBlock].assign(fixed.intrinsics.data(),
-                                                     fixed.intrinsics.data() + Camera::kParameterCount);
-  }
-  if constexpr (Options.estimate_line_delay) {
-    line_delay = 2.4e-5;
-    blocks.values[Residual::kLineDelayBlock] = {line_delay};
-  }
-  if constexpr (Options.estimate_time_offset) {
-    tau = 0.004;
-    blocks.values[Residual::kTimeOffsetBlock] = {tau};
-  }
-  // The corner where the camera sees it about 1 m ahead, slightly off the axis.
-  const double evaluation_u = u + (tau + (Options.estimate_line_delay ? row * (line_delay - fixed.line_delay_s) : 0.0)) *
-                                      at.inv_dt;
-  const SE3d T_w_i = trajectory_pose<Residual, Model>(blocks, evaluation_u, at.inv_dt);
-  const Eigen::Vector3d p_c = Eigen::Vector3d(0.15, -0.1, 1.0) + 0.05 * test::random_vector<Eigen::Vector3d>(rng);
-  const Eigen::Vector3d corner = (fixed.world_from_target.inverse() * T_w_i * fixed.camera_from_imu.inverse()).act(p_c);
-  const Eigen::Vector2d measured(260.0, 240.0);
-  const Residual residual(at, corner, measured, random_weight<2>(rng), fixed, row);
+  using Scene = CornerScene<Model, Camera, Options>;
+  using Residual = typename Scene::Residual;
+  const Scene scene(rng, rotation_scale, u);
+  const Residual residual = scene.corner(rng, Eigen::Vector2d(260.0, 240.0));
   // Central-difference steps per block. The pixels are ~300, so each residual carries a round-off
   // of ~1e-13 px and a step h adds ~1e-13/h to the difference: at a segment's end a control point's
   // Jacobian can be ~1e-4 px/rad, which needs h = 1e-5 for the trajectory (the truncation error,
   // ∝ h², stays far below). A step of 1e-6 s/row in the line delay would move the time by 0.3 ms
   // at row 300 (truncation error 5e-5 relative); 1e-9 s/row moves it by 0.3 µs, like the τ step.
-  std::vector<double> steps(static_cast<std::size_t>(Layout::count), 1e-6);
+  std::vector<double> steps(static_cast<std::size_t>(Residual::Layout::count), 1e-6);
   std::fill_n(steps.begin(), Residual::kTrajectoryBlocks, 1e-5);
   if constexpr (Options.estimate_line_delay) steps[Residual::kLineDelayBlock] = 1e-9;
-  expect_consistent<test::autodiff_twin_for<Model>>(residual, blocks, steps);
+  expect_consistent<test::autodiff_twin_for<Model>>(residual, scene.blocks, steps);
 }
 
 template <class Model, CameraResidualOptions Options>
@@ -126,6 +145,57 @@ TYPED_TEST(CornerResiduals, NearIdentityAndLargeRotationsAtSegmentEnds) {
     check_every_camera<TypeParam, kEverything>(rng, 1e-7, u);  // control points within 1e-7 rad of each other
     check_every_camera<TypeParam, kEverything>(rng, 2.5, u);   // and apart by up to 2.5 rad
   }
+}
+
+// One camera frame is one Ceres block (SegmentBatchCostFunction): its rows are the per-corner
+// residuals and Jacobians, and a Huber loss inside it acts per corner (the cost and gradient of
+// the problem equal those of one block per corner with the loss on each).
+TEST(CornerResidual, OneFrameIsOneBlockWithTheLossPerCorner) {
+  using Scene = CornerScene<SplitPoseModel<4>, DoubleSphereCamera, kCalibration>;
+  using Residual = Scene::Residual;
+  std::mt19937 rng(53);
+  const Scene scene(rng, 0.5, 0.6);
+  std::vector<Residual> corners;
+  for (int n = 0; n < 12; ++n) {
+    corners.push_back(scene.corner(rng, Eigen::Vector2d(255, 255) + test::random_vector<Eigen::Vector2d>(rng, 40.0)));
+  }
+  const SegmentBatchCostFunction<Residual> frame(corners);
+  ASSERT_EQ(frame.num_residuals(), 24);
+  const test::Evaluation batch = test::evaluate(frame, scene.blocks);
+  for (std::size_t n = 0; n < corners.size(); ++n) {
+    const test::Evaluation single = test::evaluate(*make_analytic_cost_function(corners[n]), scene.blocks);
+    EXPECT_TRUE(test::matrices_near(batch.residual.segment(2 * n, 2), single.residual, 0.0, 1e-12 * 300));
+    for (std::size_t b = 0; b < single.tangent_jacobians.size(); ++b) {
+      const double scale = std::max(1.0, single.tangent_jacobians[b].cwiseAbs().maxCoeff());
+      EXPECT_TRUE(test::matrices_near(batch.tangent_jacobians[b].middleRows(2 * n, 2), single.tangent_jacobians[b],
+                                      0.0, 1e-12 * scale))
+          << "corner " << n << ", block " << b;
+    }
+  }
+  // The loss: quadratic on some corners, robust on others (scale 1 px² against residuals of ~40 px).
+  ceres::HuberLoss huber(1.0);
+  const auto cost_and_gradient = [&](bool batched) {
+    Blocks blocks = scene.blocks;
+    ceres::Problem::Options options;
+    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(options);
+    std::vector<double*> pointers;
+    for (auto& v : blocks.values) pointers.push_back(v.data());
+    if (batched) problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(corners, &huber), nullptr, pointers);
+    else for (const Residual& r : corners) problem.AddResidualBlock(make_analytic_cost_function(r).release(), &huber, pointers);
+    for (std::size_t b = 0; b < pointers.size(); ++b) {
+      problem.SetManifold(pointers[b], const_cast<ceres::Manifold*>(blocks.manifolds[b].get()));
+    }
+    double cost = 0.0;
+    std::vector<double> gradient;
+    EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &gradient, nullptr));
+    return std::pair{cost, Eigen::Map<const Eigen::VectorXd>(gradient.data(), Eigen::Index(gradient.size())).eval()};
+  };
+  const auto [cost_per_corner, gradient_per_corner] = cost_and_gradient(false);
+  const auto [cost_per_frame, gradient_per_frame] = cost_and_gradient(true);
+  EXPECT_NEAR(cost_per_frame, cost_per_corner, 1e-9 * cost_per_corner);
+  EXPECT_TRUE(test::matrices_near(gradient_per_frame, gradient_per_corner, 1e-9, 0.0));
 }
 
 // A corner behind the camera is refused (Ceres rejects the step), never a NaN residual.
