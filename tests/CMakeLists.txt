@@ -129,6 +129,9 @@ liespline_add_test(test_simulation LABEL numerics)
 liespline_add_test(test_camera_models LABEL numerics)
 # Calibration targets (corner numbering) and the calibration motion of the simulator.
 liespline_add_test(test_calibration_targets LABEL numerics)
+# The calibration recording simulator: corners per camera, IMU and truth (the CSV writer and reader
+# from liespline::io check its output).
+liespline_add_test(test_calibration_simulator liespline::io LABEL numerics)
 if(TARGET liespline)
   find_package(nlohmann_json 3.10 REQUIRED)
   function(liespline_add_cli_test name)
