@@ -38,11 +38,13 @@ SE3d imu_pose(const SplitSpline<4>& trajectory, TimeNs t_imu) {
 
 TEST(CalibrationSimulator, NoiseFreeCornersReprojectWithTheTruth) {
   CalibrationSimulationOptions o = options_for(8.0, 0.0);
-  // A third camera of another model: pinhole-radtan 640 × 480 looking along the IMU's z.
+  // A third camera of another model with a rolling shutter: pinhole-radtan 640 × 480 looking along
+  // the IMU's z, 25 µs per row (12 ms readout).
   SimulatedCamera pinhole;
   pinhole.intrinsics = {CameraModelKind::kPinholeRadtan, {420.0, 421.0, 319.5, 239.5, -0.1, 0.02, 1e-4, -2e-4}, 640, 480};
   pinhole.T_c_i = SE3d(SO3d::exp(Eigen::Vector3d(0.01, 0.02, -0.03)), Eigen::Vector3d(0.1, 0.02, 0.0));
   pinhole.time_offset_ns = -1'500'000;
+  pinhole.line_delay_s = 25e-6;
   o.cameras.push_back(pinhole);
   const auto sim = simulate_calibration<4>(o);
   ASSERT_EQ(sim.frames.size(), sim.ideal_frames.size());
@@ -61,10 +63,12 @@ TEST(CalibrationSimulator, NoiseFreeCornersReprojectWithTheTruth) {
     const TimeNs t_imu = frame.t_ns + camera.time_offset_ns;  // Kalibr: t_imu = t_cam + τ_c
     ASSERT_GE(t_imu, sim.trajectory.t_min_ns() + o.frame_margin_ns);
     ASSERT_LE(t_imu, sim.trajectory.t_max_ns() - o.frame_margin_ns);
-    const SE3d T_c_w = camera.T_c_i * imu_pose(sim.trajectory, t_imu).inverse();
     ASSERT_EQ(frame.corners.size(), sim.ideal_frames[f].corners.size());
     for (std::size_t j = 0; j < frame.corners.size(); ++j) {
       const io::CornerPixel& corner = frame.corners[j];
+      // The row's time: t_image + τ_c + v·δ, in whole nanoseconds.
+      const TimeNs t_row = t_imu + std::llround(corner.pixel.y() * camera.line_delay_s * 1e9);
+      const SE3d T_c_w = camera.T_c_i * imu_pose(sim.trajectory, t_row).inverse();
       EXPECT_EQ(corner.corner_id, sim.ideal_frames[f].corners[j].corner_id);
       EXPECT_EQ(corner.pixel, sim.ideal_frames[f].corners[j].pixel);  // σ = 0
       Eigen::Vector2d expected;
@@ -93,6 +97,34 @@ TEST(CalibrationSimulator, NoiseFreeCornersReprojectWithTheTruth) {
   ASSERT_EQ(truth.size(), o.cameras.size());
   EXPECT_EQ(truth[2].timeshift_cam_imu_ns, -1'500'000);
   EXPECT_EQ(sim.gravity, Eigen::Vector3d(0.0, 0.0, -9.81));
+}
+
+TEST(CalibrationSimulator, RollingShutterMovesTheLaterRows) {
+  CalibrationSimulationOptions o = options_for(4.0, 0.0);
+  o.cameras.resize(1);
+  const auto global = simulate_calibration<4>(o);
+  o.cameras[0].line_delay_s = 30e-6;  // 15 ms readout of 512 rows
+  const auto rolling = simulate_calibration<4>(o);
+  // The readout (15 ms) leaves the last exposure out: the trajectory must cover its last row.
+  ASSERT_EQ(rolling.exposure_times_ns.size() + 1, global.exposure_times_ns.size());
+  ASSERT_LE(rolling.exposure_times_ns.back() + 15'330'000 + o.frame_margin_ns, rolling.trajectory.t_max_ns());
+  ASSERT_GT(rolling.frames.size(), 50u);
+  double largest = 0.0, largest_top = 0.0;  // over all rows, and over the top 10 rows
+  for (std::size_t f = 0; f < rolling.frames.size(); ++f) {
+    ASSERT_EQ(global.frames[f].t_ns, rolling.frames[f].t_ns);
+    for (const io::CornerPixel& r : rolling.frames[f].corners) {
+      for (const io::CornerPixel& g : global.frames[f].corners) {
+        if (g.corner_id != r.corner_id) continue;
+        const double moved = (r.pixel - g.pixel).norm();
+        largest = std::max(largest, moved);
+        if (r.pixel.y() < 10.0) largest_top = std::max(largest_top, moved);
+      }
+    }
+  }
+  EXPECT_GT(largest, 1.0);
+  EXPECT_LT(largest_top, 0.1 * largest);
+  std::printf("rolling shutter 30 us/row: rows move by up to %.2f px (%.3f px in the top 10 rows)\n", largest,
+              largest_top);
 }
 
 TEST(CalibrationSimulator, ShiftingTauShiftsTheCameraTimeStampsTheOtherWay) {
@@ -266,9 +298,9 @@ TEST(CalibrationSimulator, BadInputNamesTheValue) {
   o.camera_rate_hz = -20.0;
   EXPECT_NE(error(o).find("camera rate = -20 Hz"), std::string::npos) << error(o);
   o = options_for(2.0, 0.5);
-  o.imu_rate_hz = 0.0;
+  o.imu.rate_hz = 0.0;
   EXPECT_NE(error(o).find("IMU rate = 0 Hz"), std::string::npos) << error(o);
-  o.imu_rate_hz = -200.0;
+  o.imu.rate_hz = -200.0;
   EXPECT_NE(error(o).find("IMU rate = -200 Hz"), std::string::npos) << error(o);
   o = options_for(2.0, -0.1);
   EXPECT_NE(error(o).find("pixel sigma [px] = -0.10000000000000001"), std::string::npos) << error(o);
@@ -302,8 +334,17 @@ TEST(CalibrationSimulator, BadInputNamesTheValue) {
   o.frame_margin_ns = 2 * kNanosecondsPerSecond;
   EXPECT_NE(error(o).find("shorter than twice frame_margin_ns = 2000000000 ns"), std::string::npos) << error(o);
   o = options_for(2.0, 0.5);
-  o.imu_noise.gyroscope_noise_density = -1.0;
+  o.imu.noise.gyroscope_noise_density = -1.0;
   EXPECT_NE(error(o).find("gyroscope_noise_density = -1"), std::string::npos) << error(o);
+  o = options_for(2.0, 0.5);
+  o.imu.imu_to_body = SO3d::exp(Eigen::Vector3d(0.0, 0.1, 0.0));
+  EXPECT_NE(error(o).find("imu.imu_to_body must be the identity"), std::string::npos) << error(o);
+  o = options_for(2.0, 0.5);
+  o.cameras[0].line_delay_s = -1e-6;
+  EXPECT_NE(error(o).find("camera 0: line delay -9.9999999999999995e-07 s/row is invalid"), std::string::npos)
+      << error(o);
+  o.cameras[0].line_delay_s = 1e-3;  // 0.511 s readout at 20 Hz
+  EXPECT_NE(error(o).find("camera 0: line delay 0.001 s/row is invalid"), std::string::npos) << error(o);
 }
 
 }  // namespace

@@ -5,21 +5,26 @@
 // Frames (world = target frame, the board in the z = 0 plane, its pattern facing +z, where
 // calibration_motion holds the rig; gravity (0, 0, −9.81) m/s², the board lying face up):
 //
-//  * Exposure k of every camera happens at the IMU time t_k = t_min + margin + k·P (P = round(1e9 /
-//    camera rate) ns; all cameras triggered together), for every t_k ≤ t_max − margin of the IMU
-//    trajectory T_w_i. Camera c stamps it in its own clock, t_cam = t_k − τ_c (Kalibr's
-//    timeshift_cam_imu: t_imu = t_cam + τ_c). Global shutter: every row at t_k (no line delay).
+//  * Exposure k of every camera starts at the IMU time t_k = t_min + margin + k·P (P = round(1e9 /
+//    camera rate) ns; all cameras triggered together), for every t_k ≤ t_max − margin − readout
+//    of the IMU trajectory T_w_i (readout = the longest round(δ_c·(H_c − 1)·1e9) ns). Camera c
+//    stamps it in its own clock, t_cam = t_k − τ_c (Kalibr's timeshift_cam_imu: t_imu = t_cam + τ_c).
 //  * Corner j of the target at p_t (target frame = world) is seen in camera c as
-//      p_c = T_c_i · T_w_i(t_k)⁻¹ · p_t,   pixel = project(intrinsics, p_c) + n,  n ~ N(0, σ² I₂).
-//  * A corner is detected if: the camera centre is on the pattern's side of the board (z > 0);
-//    the angle between the optical axis and the board normal facing the camera (−z) is at most
-//    max_view_angle_rad (a per-frame angle: steeper views detect nothing); the model projects it
-//    (inside its domain); and both the true and the noisy pixel lie in [0, W − 1] × [0, H − 1].
-//    A frame is kept if it has at least ⌈min_visible_fraction · corner_count⌉ corners (and one).
+//      p_c = T_c_i · T_w_i(t)⁻¹ · p_t,   pixel = project(intrinsics, p_c) + n,  n ~ N(0, σ² I₂),
+//    at t = t_k + llround(v·δ_c·1e9) ns with v the true pixel's row and δ_c the line delay [s/row]
+//    (the corner residual's t_image + τ_c + row·δ; 0 for a global shutter, the default). With
+//    δ_c > 0, v and t are solved together by fixed-point iteration (each step moves v by the
+//    image motion over the readout, a contraction); a corner whose integer time does not settle
+//    within 10 steps (flipping between neighbouring nanoseconds) is left out.
+//  * A corner is detected if, at its time: the camera centre is on the pattern's side of the board
+//    (z > 0); the angle between the optical axis and the board normal facing the camera (−z) is
+//    at most max_view_angle_rad (the same for the whole frame with a global shutter: steeper views
+//    detect nothing); the model projects it (inside its domain); and both the true and the noisy
+//    pixel lie in [0, W − 1] × [0, H − 1]. A frame is kept if it has at least
+//    ⌈min_visible_fraction · corner_count⌉ corners (and one).
 //  * Noise streams: pixel noise of camera c from stream_seed(seed, 30 + c), one 2-D draw per
 //    corner that passes the true-pixel checks (so σ = 0 and σ > 0 with one seed see the same
-//    draws); the IMU (simulate_imu) from `seed`'s IMU streams. The motion's phases come from
-//    motion.seed.
+//    draws); the IMU (simulate_imu) from imu.seed's streams; the motion's phases from motion.seed.
 //
 // Header-only, Eigen only (io::CornerFrame and io::CameraImuCalibration are plain structs; writing
 // them needs liespline::io).
@@ -53,6 +58,7 @@ struct SimulatedCamera {
   CameraIntrinsics intrinsics;
   SE3d T_c_i;                 ///< maps IMU-frame points into this camera's frame
   TimeNs time_offset_ns = 0;  ///< τ_c, Kalibr's timeshift_cam_imu: t_imu = t_cam + τ_c
+  double line_delay_s = 0.0;  ///< δ_c [s/row], rolling shutter; 0: global shutter
 };
 
 /// The largest |τ_c| accepted [ns] (10 s; real offsets are milliseconds).
@@ -88,16 +94,16 @@ struct CalibrationSimulationOptions {
   /// a calibration to move τ_c.
   TimeNs frame_margin_ns = 100'000'000;
 
-  double imu_rate_hz = 200.0;
-  ImuNoiseDensities imu_noise = kAdis16448Noise;
-  Eigen::Vector3d initial_gyroscope_bias = Eigen::Vector3d::Zero();      ///< b_g,0 [rad/s]
-  Eigen::Vector3d initial_accelerometer_bias = Eigen::Vector3d::Zero();  ///< b_a,0 [m/s²]
-  Eigen::Vector3d gravity{0.0, 0.0, -9.81};  ///< world (= target) frame [m/s²]: board face up, z up
+  /// The IMU: rate, noise densities and random walks, initial biases, gravity in the world (=
+  /// target) frame, (0, 0, −9.81) m/s² by default (board face up, z up, as calibration_motion
+  /// has it), and the seed of its noise. imu_to_body must stay the identity: the trajectory is the
+  /// IMU's own pose T_w_i.
+  ImuSimulationOptions imu;
 
   double pixel_sigma_px = 0.5;          ///< σ per pixel axis [px], ≥ 0
   double min_visible_fraction = 0.1;    ///< of the target's corners, per frame, in [0, 1]
   double max_view_angle_rad = 70.0 * std::numbers::pi / 180.0;  ///< in (0, π/2]
-  std::uint64_t seed = 1;               ///< pixel and IMU noise
+  std::uint64_t seed = 1;               ///< pixel noise
 };
 
 /// The recording and its truth.
@@ -112,8 +118,8 @@ struct SimulatedCalibration {
   std::vector<TimeNs> exposure_times_ns;
   SimulatedImu imu;                     ///< measurements, ideal readings and the true biases
   PoseSpline trajectory;                ///< T_w_i, world = target frame
-  std::vector<SimulatedCamera> cameras; ///< the truth: intrinsics, T_c_i, τ_c
-  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  std::vector<SimulatedCamera> cameras; ///< the truth: intrinsics, T_c_i, τ_c, δ_c
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< world frame [m/s²]
 
   /// The truth as calibrate writes it (T_cam_imu, timeshift_cam_imu), one per camera.
   std::vector<io::CameraImuCalibration> camera_imu_calibrations() const {
@@ -143,8 +149,24 @@ inline void check_calibration_simulation(const CalibrationSimulationOptions& o) 
                             " ns is invalid; it must be in [-1e10, 1e10] ns");
     }
   }
-  sample_period_ns(o.camera_rate_hz, "camera rate");
-  sample_period_ns(o.imu_rate_hz, "IMU rate");
+  const TimeNs period = sample_period_ns(o.camera_rate_hz, "camera rate");
+  for (std::size_t c = 0; c < o.cameras.size(); ++c) {
+    const SimulatedCamera& camera = o.cameras[c];
+    const double readout_s = camera.line_delay_s * (camera.intrinsics.height - 1);
+    if (!std::isfinite(camera.line_delay_s) || camera.line_delay_s < 0.0 || readout_s * 1e9 > double(period)) {
+      std::ostringstream msg;
+      msg.precision(17);
+      msg << "camera " << c << ": line delay " << camera.line_delay_s
+          << " s/row is invalid; it must be finite, >= 0 and read the image's rows out within a frame period ("
+          << ns_to_seconds(period) / std::max(1, camera.intrinsics.height - 1) << " s/row at most)";
+      throw InvalidArgument(msg.str());
+    }
+  }
+  sample_period_ns(o.imu.rate_hz, "IMU rate");
+  if (o.imu.imu_to_body.quaternion().coeffs() != SO3d().quaternion().coeffs()) {
+    throw InvalidArgument("calibration simulation: imu.imu_to_body must be the identity; the trajectory is the IMU's "
+                          "pose T_w_i (put a camera's mounting into its T_c_i)");
+  }
   require_non_negative(o.pixel_sigma_px, "pixel sigma [px]");
   if (!(o.min_visible_fraction >= 0.0 && o.min_visible_fraction <= 1.0)) {
     std::ostringstream msg;
@@ -181,25 +203,22 @@ template <class PoseSpline>
 SimulatedCalibration<PoseSpline> simulate_calibration(const CalibrationSimulationOptions& options,
                                                       const PoseSpline& trajectory) {
   detail::check_calibration_simulation(options);
+  TimeNs readout_ns = 0;
+  for (const SimulatedCamera& camera : options.cameras) {
+    readout_ns = std::max(readout_ns, TimeNs(std::llround(camera.line_delay_s * (camera.intrinsics.height - 1) * 1e9)));
+  }
   const TimeNs first = trajectory.t_min_ns() + options.frame_margin_ns;
-  const TimeNs last = trajectory.t_max_ns() - options.frame_margin_ns;
+  const TimeNs last = trajectory.t_max_ns() - options.frame_margin_ns - readout_ns;
   if (last < first) {
     throw InvalidArgument("calibration simulation: the trajectory [" + std::to_string(trajectory.t_min_ns()) + ", " +
                           std::to_string(trajectory.t_max_ns()) + "] ns is shorter than twice frame_margin_ns = " +
-                          std::to_string(options.frame_margin_ns) + " ns");
+                          std::to_string(options.frame_margin_ns) + " ns plus the readout " +
+                          std::to_string(readout_ns) + " ns");
   }
 
-  ImuSimulationOptions imu_options;
-  imu_options.rate_hz = options.imu_rate_hz;
-  imu_options.noise = options.imu_noise;
-  imu_options.gravity = options.gravity;
-  imu_options.initial_gyroscope_bias = options.initial_gyroscope_bias;
-  imu_options.initial_accelerometer_bias = options.initial_accelerometer_bias;
-  imu_options.seed = options.seed;
-
   SimulatedCalibration<PoseSpline> out{.frames = {}, .ideal_frames = {}, .exposure_times_ns = {},
-                                       .imu = simulate_imu(trajectory, imu_options), .trajectory = trajectory,
-                                       .cameras = options.cameras, .gravity = options.gravity};
+                                       .imu = simulate_imu(trajectory, options.imu), .trajectory = trajectory,
+                                       .cameras = options.cameras, .gravity = options.imu.gravity};
   out.exposure_times_ns = sample_grid(first, last, options.camera_rate_hz, "camera rate");
 
   const calibration::CalibrationTarget& target = options.target;
@@ -219,21 +238,50 @@ SimulatedCalibration<PoseSpline> simulate_calibration(const CalibrationSimulatio
     GaussianNoise pixel_noise(stream_seed(options.seed, 30 + c));
     visit_camera_model(camera.intrinsics.kind, [&]<class Model>() {
       const auto parameters = camera.intrinsics.template fixed_size_parameters<Model>();
+      // T_c_w at an IMU time, the last one kept (a global shutter's frame needs one evaluation).
+      TimeNs cached_t = 0;
+      SE3d cached_T_c_w;
+      bool cached = false;
+      const auto camera_from_world = [&](TimeNs t) -> const SE3d& {
+        if (!cached || t != cached_t) {
+          const PoseKinematics<double> pose = pose_kinematics<kValue>(trajectory, t);
+          cached_T_c_w = camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();
+          cached_t = t;
+          cached = true;
+        }
+        return cached_T_c_w;
+      };
+      // The pattern faces +z: the camera must be above the board, its optical axis within the
+      // limit of −z.
+      const auto view_allowed = [&](const SE3d& T_c_w) {
+        const SO3d R_w_c = T_c_w.rotation().inverse();
+        const Eigen::Vector3d centre_w = -R_w_c.act(T_c_w.translation());
+        return centre_w.z() > 0.0 && -R_w_c.act(Eigen::Vector3d::UnitZ()).z() >= min_cos_view;
+      };
+      const double max_row = camera.intrinsics.height - 1.0;
       for (const TimeNs t_imu : out.exposure_times_ns) {
-        const PoseKinematics<double> pose = pose_kinematics<kValue>(trajectory, t_imu);
-        const SE3d T_c_w = camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();
-        const SE3d T_w_c = T_c_w.inverse();
-        // The pattern faces +z: the camera must be above the board, its optical axis within the
-        // limit of −z.
-        const double cos_view = -T_w_c.rotation().act(Eigen::Vector3d::UnitZ()).z();
-        if (!(T_w_c.translation().z() > 0.0) || cos_view < min_cos_view) continue;
         Kept frame{{t_imu - camera.time_offset_ns, int(c), {}}, {t_imu - camera.time_offset_ns, int(c), {}}};
+        const bool frame_allowed = view_allowed(camera_from_world(t_imu));
+        if (camera.line_delay_s == 0.0 && !frame_allowed) continue;
         for (int j = 0; j < corner_count; ++j) {
+          // The row time t_imu + llround(v·δ·1e9) and the row v, solved together (δ = 0: one step).
+          TimeNs offset = 0;
           Eigen::Vector2d pixel;
-          if (!Model::project(parameters, Eigen::Vector3d(T_c_w.act(corners_t[std::size_t(j)])), &pixel) ||
-              !detail::inside_image(pixel, camera.intrinsics)) {
-            continue;
+          bool seen = false;
+          for (int step = 0; step < 10; ++step) {
+            const SE3d& T_c_w = camera_from_world(t_imu + offset);
+            if (!(offset == 0 ? frame_allowed : view_allowed(T_c_w)) ||
+                !Model::project(parameters, Eigen::Vector3d(T_c_w.act(corners_t[std::size_t(j)])), &pixel)) {
+              break;
+            }
+            const TimeNs next = std::llround(std::clamp(pixel.y(), 0.0, max_row) * camera.line_delay_s * 1e9);
+            if (next == offset) {
+              seen = true;
+              break;
+            }
+            offset = next;
           }
+          if (!seen || !detail::inside_image(pixel, camera.intrinsics)) continue;
           const double nu = pixel_noise.standard_normal(), nv = pixel_noise.standard_normal();
           const Eigen::Vector2d noisy = pixel + options.pixel_sigma_px * Eigen::Vector2d(nu, nv);
           if (!detail::inside_image(noisy, camera.intrinsics)) continue;
