@@ -133,33 +133,33 @@ namespace detail {
 
 inline void check_calibration_simulation(const CalibrationSimulationOptions& o) {
   if (o.cameras.empty()) throw InvalidArgument("calibration simulation: no cameras; at least one is needed");
+  const TimeNs period = sample_period_ns(o.camera_rate_hz, "camera rate");
   for (std::size_t c = 0; c < o.cameras.size(); ++c) {
+    const auto refuse = [c](const std::string& what) {
+      throw InvalidArgument("camera " + std::to_string(c) + ": " + what);
+    };
     const SimulatedCamera& camera = o.cameras[c];
-    const std::string name = "camera " + std::to_string(c);
     try {
       camera.intrinsics.check();
     } catch (const InvalidArgument& e) {
-      throw InvalidArgument(name + ": " + e.what());
+      refuse(e.what());
     }
     if (!camera.T_c_i.translation().allFinite() || !camera.T_c_i.rotation().quaternion().coeffs().allFinite()) {
-      throw InvalidArgument(name + ": T_c_i is not finite; it must be a finite rigid transform");
+      refuse("T_c_i is not finite; it must be a finite rigid transform");
     }
     if (camera.time_offset_ns < -kMaxCameraTimeOffsetNs || camera.time_offset_ns > kMaxCameraTimeOffsetNs) {
-      throw InvalidArgument(name + ": time offset tau_c = " + std::to_string(camera.time_offset_ns) +
-                            " ns is invalid; it must be in [-1e10, 1e10] ns");
+      refuse("time offset tau_c = " + std::to_string(camera.time_offset_ns) +
+             " ns is invalid; it must be in [-1e10, 1e10] ns");
     }
-  }
-  const TimeNs period = sample_period_ns(o.camera_rate_hz, "camera rate");
-  for (std::size_t c = 0; c < o.cameras.size(); ++c) {
-    const SimulatedCamera& camera = o.cameras[c];
-    const double readout_s = camera.line_delay_s * (camera.intrinsics.height - 1);
-    if (!std::isfinite(camera.line_delay_s) || camera.line_delay_s < 0.0 || readout_s * 1e9 > double(period)) {
+    const int last_row = std::max(1, camera.intrinsics.height - 1);
+    if (!std::isfinite(camera.line_delay_s) || camera.line_delay_s < 0.0 ||
+        camera.line_delay_s * last_row * 1e9 > double(period)) {
       std::ostringstream msg;
       msg.precision(17);
-      msg << "camera " << c << ": line delay " << camera.line_delay_s
+      msg << "line delay " << camera.line_delay_s
           << " s/row is invalid; it must be finite, >= 0 and read the image's rows out within a frame period ("
-          << ns_to_seconds(period) / std::max(1, camera.intrinsics.height - 1) << " s/row at most)";
-      throw InvalidArgument(msg.str());
+          << ns_to_seconds(period) / last_row << " s/row at most)";
+      refuse(msg.str());
     }
   }
   sample_period_ns(o.imu.rate_hz, "IMU rate");
