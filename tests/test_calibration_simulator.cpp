@@ -14,6 +14,7 @@
 #include "liespline/io/corner_observations.hpp"
 #include "liespline/simulation/calibration_simulator.hpp"
 #include "liespline/spline/pose_kinematics.hpp"
+#include "liespline/spline/uniform_spline.hpp"
 #include "test_support/exception_message.hpp"
 
 namespace liespline::simulation {
@@ -239,6 +240,38 @@ TEST(CalibrationSimulator, TighterLimitsRejectFramesByTheirRules) {
   std::printf("25 deg, 90 %% of corners: %zu of %zu frames kept (%zu over the angle, %zu too few corners; %zu "
               "frames with corners outside the image)\n",
               sim.frames.size(), all.frames.size(), rejected_by_angle, rejected_by_count, partial);
+}
+
+// A camera just below the board's plane, beside it, looking down at 60° from the normal towards
+// the board: the corners project into the image and the view angle is allowed, but it sees the
+// board's back. Along an SE(3) spline (the other pose model), standing still.
+TEST(CalibrationSimulator, TheBoardsBackIsNotSeen) {
+  CalibrationSimulationOptions o = options_for(1.0, 0.0);
+  o.cameras.resize(1);
+  const double s = std::sin(std::numbers::pi / 3), c = std::cos(std::numbers::pi / 3);
+  Eigen::Matrix3d R_w_c;
+  R_w_c.col(0) = Eigen::Vector3d(-c, 0.0, -s);
+  R_w_c.col(1) = Eigen::Vector3d::UnitY();
+  R_w_c.col(2) = Eigen::Vector3d(s, 0.0, -c);  // the optical axis
+  const auto stand_at = [&](double z) {
+    const SE3d T_w_c(SO3d::from_matrix(R_w_c), Eigen::Vector3d(-0.4, 0.33, z));
+    return UniformSpline<SE3d, 4>(o.motion.t0_ns, 100'000'000, std::vector<SE3d>(8, T_w_c * o.cameras[0].T_c_i));
+  };
+  const UniformSpline<SE3d, 4> below = stand_at(-0.05);
+  const SE3d T_c_w = o.cameras[0].T_c_i * below.evaluate(below.t_min_ns()).value.inverse();
+  std::size_t in_image = 0;
+  for (int j = 0; j < o.target.corner_count(); ++j) {
+    Eigen::Vector2d pixel;
+    in_image += o.cameras[0].intrinsics.project(T_c_w * o.target.corner_position(j), &pixel) && pixel.x() >= 0.0 &&
+                pixel.y() >= 0.0 && pixel.x() <= 511.0 && pixel.y() <= 511.0;
+  }
+  EXPECT_EQ(in_image, std::size_t(o.target.corner_count()));
+  const auto sim = simulate_calibration(o, below);
+  EXPECT_EQ(sim.exposure_times_ns.size(), 7u);
+  EXPECT_TRUE(sim.frames.empty());
+  // The same view from just above the plane sees the board's front.
+  const auto above = simulate_calibration(o, stand_at(0.05));
+  EXPECT_EQ(above.frames.size(), 7u);
 }
 
 TEST(CalibrationSimulator, PixelNoiseHasItsSigma) {
