@@ -195,10 +195,12 @@ inline bool inside_image(const Eigen::Vector2d& pixel, const CameraIntrinsics& i
 /// Simulates the recording along a given IMU trajectory T_w_i (SplitSpline<K> or
 /// UniformSpline<SE3d, K>; world = target frame); options.motion is not used. Throws
 /// InvalidArgument naming the value for: no cameras, a camera whose intrinsics are invalid
-/// (parameter count, non-finite, resolution ≤ 0) or whose T_c_i is not finite or |τ_c| > 10 s, a
-/// camera or IMU rate outside (0, 1e9] Hz, σ < 0 or not finite, min_visible_fraction ∉ [0, 1],
-/// max_view_angle_rad ∉ (0, π/2], a negative frame margin, a trajectory shorter than twice the
-/// margin, and what simulate_imu rejects (densities, gravity, biases).
+/// (parameter count, non-finite, resolution ≤ 0) or whose T_c_i is not finite, |τ_c| > 10 s, or
+/// line delay is negative, not finite or reads the rows out in more than a frame period, a camera
+/// or IMU rate outside (0, 1e9] Hz, imu.imu_to_body other than the identity, σ < 0 or not finite,
+/// min_visible_fraction ∉ [0, 1], max_view_angle_rad ∉ (0, π/2], a negative frame margin, a
+/// trajectory shorter than twice the margin plus the longest readout, and what simulate_imu
+/// rejects (densities, gravity, biases).
 template <class PoseSpline>
 SimulatedCalibration<PoseSpline> simulate_calibration(const CalibrationSimulationOptions& options,
                                                       const PoseSpline& trajectory) {
@@ -225,6 +227,7 @@ SimulatedCalibration<PoseSpline> simulate_calibration(const CalibrationSimulatio
   const int corner_count = target.corner_count();
   std::vector<Eigen::Vector3d> corners_t(static_cast<std::size_t>(corner_count));
   for (int j = 0; j < corner_count; ++j) corners_t[std::size_t(j)] = target.corner_position(j);
+  // ⌈fraction · count⌉, at least 1; the 1e-9 keeps a product like 0.3 · 10 = 3.0000000000000004 at 3.
   const auto needed = static_cast<std::size_t>(
       std::max(1.0, std::ceil(options.min_visible_fraction * static_cast<double>(corner_count) - 1e-9)));
   const double min_cos_view = std::cos(options.max_view_angle_rad);
