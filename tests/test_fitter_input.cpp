@@ -65,7 +65,7 @@ TEST(FitterInput, EmptyListsAreRejected) {
               HasSubstr("IMU list is empty"));
   // IMU samples without IMU options would be ignored: that is refused rather than done silently.
   EXPECT_THAT(message_of<InvalidArgument>([] { fit_trajectory(clean_input(true), {}); }),
-              HasSubstr("no IMU options are set"));
+              HasSubstr("no IMU options (imu) are set"));
 }
 
 TEST(FitterInput, UnsortedMeasurementsNameBothIndicesAndTimes) {

@@ -213,6 +213,9 @@ def test_fit_errors(truth):
                              r"\[-0.1, 0.1\] s \(imu_options\['max_time_offset_s'\]\)$"):
         liespline.fit_trajectory(poses, imu, imu_options={"noise": dict(noise, rate_hz=100.0), "estimate_time_offset": True,
                                                           "initial_time_offset_s": 0.5, "max_time_offset_s": 0.1})
+    with pytest.raises(liespline.InvalidArgumentError,
+                       match=r"^the IMU list has \d+ samples but no IMU options \(imu_options\) are set"):
+        liespline.fit_trajectory(poses, imu)
     bad = dict(poses, quaternion=poses["quaternion"] * 1.1)
     with pytest.raises(liespline.InvalidArgumentError, match=r"^poses\['quaternion'\]\[0\]: quaternion"):
         liespline.fit_trajectory(bad)

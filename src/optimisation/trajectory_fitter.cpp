@@ -682,16 +682,15 @@ std::string InvalidFitOption::message(const OptionName& name_of) const {
 FitResult fit_trajectory(const FitInput& input, const FitOptions& options) {
   const bool use_imu = options.imu.has_value();
   if (input.poses.empty() && (!use_imu || input.imu.empty())) {
-    throw InvalidArgument(use_imu ? "no measurements: the pose and IMU lists are both empty"
-                                  : "no measurements: the pose list is empty (and no IMU options are set)");
+    fail(use_imu ? "no measurements: the pose and IMU lists are both empty"
+                 : "no measurements: the pose list is empty (and no IMU options ({0}) are set)",
+         {"imu"});
   }
-  if (use_imu && input.imu.empty()) {
-    throw InvalidArgument("IMU options are set but the IMU list is empty");
-  }
+  if (use_imu && input.imu.empty()) fail("IMU options ({0}) are set but the IMU list is empty", {"imu"});
   if (!use_imu && !input.imu.empty()) {
-    throw InvalidArgument("FitInput has " + std::to_string(input.imu.size()) +
-                          " IMU samples but no IMU options are set; give them (at least the IMU noise) or pass no IMU "
-                          "samples");
+    fail("the IMU list has " + std::to_string(input.imu.size()) +
+             " samples but no IMU options ({0}) are set; give them (at least the IMU noise) or pass no IMU samples",
+         {"imu"});
   }
   check_options(options, !input.poses.empty());
 

@@ -114,7 +114,8 @@ std::vector<OutputPath> output_paths(const FitCommandOptions& o) {
 // tool checks itself never reach the library; these are the ones a file (--imu-noise) or a
 // combination of options can still make invalid.
 std::string cli_option_name(const std::string& option_path) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 17> kOptions = {{
+  static const std::array<std::pair<std::string_view, std::string_view>, 18> kOptions = {{
+      {"imu", "--imu"},
       {"order", "--order"},
       {"model", "--model"},
       {"jacobians", "--jacobians"},
