@@ -175,21 +175,14 @@ TEST(CornerResidual, OneFrameIsOneBlockWithTheLossPerCorner) {
   // The loss: quadratic on some corners, robust on others (scale 1 px² against residuals of ~40 px).
   ceres::HuberLoss huber(1.0);
   const auto cost_and_gradient = [&](bool batched) {
-    Blocks blocks = scene.blocks;
-    ceres::Problem::Options options;
-    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(options);
-    std::vector<double*> pointers;
-    for (auto& v : blocks.values) pointers.push_back(v.data());
-    if (batched) problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(corners, &huber), nullptr, pointers);
-    else for (const Residual& r : corners) problem.AddResidualBlock(make_analytic_cost_function(r).release(), &huber, pointers);
-    for (std::size_t b = 0; b < pointers.size(); ++b) {
-      problem.SetManifold(pointers[b], const_cast<ceres::Manifold*>(blocks.manifolds[b].get()));
-    }
-    double cost = 0.0;
-    std::vector<double> gradient;
-    EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &gradient, nullptr));
+    const auto [cost, gradient] =
+        test::problem_cost_and_gradient(scene.blocks, [&](ceres::Problem& problem, const std::vector<double*>& pointers) {
+          if (batched) {
+            problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(corners, &huber), nullptr, pointers);
+          } else {
+            for (const Residual& r : corners) problem.AddResidualBlock(make_analytic_cost_function(r).release(), &huber, pointers);
+          }
+        });
     return std::pair{cost, Eigen::Map<const Eigen::VectorXd>(gradient.data(), Eigen::Index(gradient.size())).eval()};
   };
   const auto [cost_per_corner, gradient_per_corner] = cost_and_gradient(false);

@@ -112,25 +112,13 @@ class SegmentBatch : public ::testing::Test {
   /// Cost and gradient (tangent space) of the problem: per sample with the loss on each block, or
   /// one batch with the loss inside.
   std::pair<double, std::vector<double>> cost_and_gradient(bool batched, ceres::LossFunction* loss) {
-    Blocks blocks = blocks_;
-    ceres::Problem::Options options;
-    options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(options);
-    std::vector<double*> pointers;
-    for (auto& v : blocks.values) pointers.push_back(v.data());
-    if (batched) {
-      problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(samples_, loss), nullptr, pointers);
-    } else {
-      for (const Residual& r : samples_) problem.AddResidualBlock(make_analytic_cost_function(r).release(), loss, pointers);
-    }
-    for (std::size_t b = 0; b < pointers.size(); ++b) {
-      problem.SetManifold(pointers[b], const_cast<ceres::Manifold*>(blocks.manifolds[b].get()));
-    }
-    double cost = 0.0;
-    std::vector<double> gradient;
-    EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &gradient, nullptr));
-    return {cost, gradient};
+    return test::problem_cost_and_gradient(blocks_, [&](ceres::Problem& problem, const std::vector<double*>& pointers) {
+      if (batched) {
+        problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(samples_, loss), nullptr, pointers);
+      } else {
+        for (const Residual& r : samples_) problem.AddResidualBlock(make_analytic_cost_function(r).release(), loss, pointers);
+      }
+    });
   }
 
   void expect_same_cost_and_gradient(ceres::LossFunction* loss) {

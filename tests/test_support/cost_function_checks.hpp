@@ -14,9 +14,11 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <ceres/manifold.h>
+#include <ceres/problem.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -108,6 +110,28 @@ inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFun
     out.push_back(J);
   }
   return out;
+}
+
+/// Cost and gradient (tangent space) of a Ceres problem over copies of `blocks`, with their
+/// manifolds, whose residual blocks add(problem, pointers) adds (the losses and cost functions it
+/// passes are not owned by the problem: DO_NOT_TAKE_OWNERSHIP for losses and manifolds).
+template <class Add>
+std::pair<double, std::vector<double>> problem_cost_and_gradient(const Blocks& blocks, Add&& add) {
+  Blocks copies = blocks;
+  ceres::Problem::Options options;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(options);
+  std::vector<double*> pointers;
+  for (auto& v : copies.values) pointers.push_back(v.data());
+  add(problem, pointers);
+  for (std::size_t b = 0; b < pointers.size(); ++b) {
+    problem.SetManifold(pointers[b], const_cast<ceres::Manifold*>(copies.manifolds[b].get()));
+  }
+  double cost = 0.0;
+  std::vector<double> gradient;
+  EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &gradient, nullptr));
+  return {cost, gradient};
 }
 
 /// The autodiff twin an expect_consistent call compares with; kNone checks the analytic
