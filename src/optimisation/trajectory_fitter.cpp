@@ -288,9 +288,8 @@ KnotGrid honest_knots(TimeNs first, TimeNs last, TimeNs max_dt, int order, const
 /// (t_{m−K+1}, t_{m+1}). The fit is well posed (Schoenberg–Whitney) when each control point can be
 /// given a measurement time of its own inside its support; supports are ordered, so a greedy
 /// assignment finds one if any exists. Returns the first control point without one.
-std::optional<std::size_t> control_point_without_measurement(const KnotGrid& grid, std::vector<TimeNs> times) {
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
+/// `times`: sorted and distinct.
+std::optional<std::size_t> control_point_without_measurement(const KnotGrid& grid, const std::vector<TimeNs>& times) {
   const auto K = static_cast<std::size_t>(grid.order);
   std::size_t next = 0;
   for (std::size_t m = 0; m < grid.num_control_points; ++m) {
@@ -329,9 +328,10 @@ ConstrainedTimes constrained_times(const fitting::PreparedFit& p, const FitOptio
   return c;
 }
 
-std::size_t distinct_count(std::vector<TimeNs> times) {
+std::vector<TimeNs> sorted_distinct(std::vector<TimeNs> times) {
   std::sort(times.begin(), times.end());
-  return static_cast<std::size_t>(std::unique(times.begin(), times.end()) - times.begin());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
 }
 
 /// FitOptions::bridge_gaps' prior: white-noise acceleration whose density is the RMS of the initial
@@ -369,8 +369,9 @@ std::string control_point_text(const KnotGrid& grid, std::size_t m, const char* 
 void check_coverage(const fitting::PreparedFit& p, FitOptions& options, std::optional<SmoothnessPrior>& bridging) {
   if (options.smoothness) return;  // the prior determines what the measurements leave open
   const ConstrainedTimes c = constrained_times(p, options);
-  const auto check = [&](const std::vector<TimeNs>& times, const char* part) {
-    const std::size_t distinct = distinct_count(times);
+  const auto check = [&](const std::vector<TimeNs>& measured, const char* part) {
+    const std::vector<TimeNs> times = sorted_distinct(measured);
+    const std::size_t distinct = times.size();
     if (distinct < static_cast<std::size_t>(options.order)) {
       throw InvalidArgument("too few measurements: the " + std::string(part) + " of an order-" +
                             std::to_string(options.order) + " spline needs measurements at " +
@@ -474,11 +475,11 @@ struct SensorSigmas {
   }
 
   /// One reweighting step: each sensor's scale times the RMS of its normalised residuals over the
-  /// axes (the variance-component estimate Σz²/3N of a fit with these scales). `changed`: whether
-  /// some scale moved by more than 2 %.
-  SensorSigmas reweighted(const std::vector<SensorResidualRms>& residuals, bool& changed) const {
+  /// axes (the variance-component estimate Σz²/3N of a fit with these scales). `changed`, if
+  /// given: whether some scale moved by more than 2 %.
+  SensorSigmas reweighted(const std::vector<SensorResidualRms>& residuals, bool* changed_out = nullptr) const {
     SensorSigmas next = *this;
-    changed = false;
+    bool changed = false;
     for (const SensorResidualRms& s : residuals) {
       const double factor = std::sqrt(s.normalised_rms.squaredNorm() / 3.0);
       if (!std::isfinite(factor) || !(factor > 0.0)) continue;  // exact data: nothing to scale by
@@ -487,6 +488,7 @@ struct SensorSigmas {
       changed = changed || std::abs(scaled / scale - 1.0) > 0.02;
       scale = scaled;
     }
+    if (changed_out) *changed_out = changed;
     return next;
   }
 };
@@ -512,7 +514,7 @@ FitResult fit_with_estimated_noise(FitFunction fit, const fitting::PreparedFit& 
   int rounds = 1;
   for (; rounds < kMaxNoiseRounds; ++rounds) {
     bool changed = false;
-    const SensorSigmas next = sigmas.reweighted(result.report.residual_rms, changed);
+    const SensorSigmas next = sigmas.reweighted(result.report.residual_rms, &changed);
     if (!changed) break;
     sigmas = next;
     result = fit(p, sigmas.applied_to(given)).result;
@@ -613,13 +615,10 @@ FitResult fit_with_chosen_knots(FitFunction fit, const fitting::PreparedFit& mea
     }
     const fitting::FitOutcome outcome = fit(plan->prepared, plan->options);
     add_solver_work(outcome.result.report, work);
-    KnotSpacingTrial trial{plan->prepared.grid.dt_ns, outcome.held_out, held_out_score(outcome.held_out), false};
-    trials.push_back(trial);
-    if (options.estimate_noise) {
-      bool changed = false;
-      sigmas = sigmas.reweighted(outcome.result.report.residual_rms, changed);
-    }
+    trials.push_back({plan->prepared.grid.dt_ns, outcome.held_out, held_out_score(outcome.held_out), false});
+    if (options.estimate_noise) sigmas = sigmas.reweighted(outcome.result.report.residual_rms);
     if (trials.size() < 2) continue;
+    const KnotSpacingTrial& trial = trials.back();
     const KnotSpacingTrial& coarse = trials[trials.size() - 2];
     const auto [improvement, sensor] = best_improvement(coarse, trial);
     if (improvement > kKnotSearchImprovement && trial.score < coarse.score) continue;
