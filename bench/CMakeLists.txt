@@ -14,6 +14,8 @@ liespline_add_benchmark(bench_jacobians)
 # layer.
 if(TARGET liespline::ceres)
   liespline_add_benchmark(bench_trajectory_estimation liespline::ceres)
+  # One camera frame's reprojection residuals: analytic (one block per frame, per corner) vs autodiff.
+  liespline_add_benchmark(bench_corner_residual liespline::ceres)
 endif()
 # The C++ side of the Python binding benchmark (bench/run_python_benchmark.sh).
 liespline_add_benchmark(bench_python_loop)
