@@ -141,6 +141,7 @@ if(TARGET liespline)
     add_dependencies(${name} liespline)
   endfunction()
   liespline_add_cli_test(test_cli_simulate)
+  liespline_add_cli_test(test_cli_simulate_calibration)
   liespline_add_cli_test(test_cli_fit liespline::fit)  # fit_choice_names.hpp
   liespline_add_cli_test(test_cli_demo)
   liespline_add_cli_test(test_cli_readers)

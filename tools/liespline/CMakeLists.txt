@@ -17,6 +17,7 @@ add_executable(liespline
   demo_command.cpp
   measurement_files.cpp
   simulation_scenario.cpp
+  calibration_recording.cpp
   plot_script.cpp
   output_file.cpp
   output_paths.cpp

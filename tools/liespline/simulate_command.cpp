@@ -1,5 +1,6 @@
 // `liespline simulate`: IMU and pose measurements of a ground-truth trajectory (a spline file or a
-// built-in motion), written in dataset formats, seeded and reproducible.
+// built-in motion), written in dataset formats, seeded and reproducible; with --calibration a
+// camera–IMU calibration recording (calibration_recording.hpp) instead.
 
 #include <iostream>
 #include <limits>
@@ -10,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "calibration_recording.hpp"
 #include "liespline/io/text_parsing.hpp"
 #include "number_checks.hpp"
 #include "simulation_scenario.hpp"
@@ -36,9 +38,52 @@ struct SimulateOptions {
   double position_sigma_m = 1e-3;
   double rotation_sigma_rad = 1e-3;
   bool quiet = false;
+  // --calibration
+  bool calibration = false;
+  std::optional<std::string> camchain_path;
+  std::optional<std::string> target_path;
+  double camera_rate_hz = 20.0;
+  double pixel_sigma_px = 0.5;
 };
 
+void run_simulate_calibration(const SimulateOptions& options) {
+  const calibration::CalibrationTarget target = recording_target(options.target_path);
+  check_output_paths(calibration_recording_output_paths("--out-dir", options.out_dir, target.type()));
+  CalibrationRecordingSettings settings;
+  settings.camchain_path = options.camchain_path;
+  settings.duration_s = options.duration_s;
+  settings.start_ns = options.start_ns;
+  settings.camera_rate_hz = options.camera_rate_hz;
+  settings.pixel_sigma_px = options.pixel_sigma_px;
+  settings.imu_noise = options.imu_noise_path ? io::read_imu_noise(*options.imu_noise_path) : default_imu_noise();
+  settings.imu_rate_hz = options.imu_rate_hz.value_or(settings.imu_noise.rate_hz);
+  settings.initial_gyroscope_bias = vector3_option(options.gyro_bias);
+  settings.initial_accelerometer_bias = vector3_option(options.accel_bias);
+  settings.seed = options.seed;
+
+  const CalibrationRecording recording = simulate_calibration_recording(settings, target);
+  const CalibrationRecordingFiles files = write_calibration_recording(recording, options.out_dir);
+  if (options.quiet) return;
+  const auto& simulated = recording.simulated;
+  std::size_t corners = 0;
+  for (const io::CornerFrame& frame : simulated.frames) corners += frame.corners.size();
+  std::cout << "simulated a calibration recording, " << recording.options.cameras.size() << " camera(s), "
+            << simulated.exposure_times_ns.size() << " exposures at " << options.camera_rate_hz << " Hz, seed "
+            << options.seed << "\n"
+            << "  " << files.corners.string() << "  " << simulated.frames.size() << " frames, " << corners
+            << " corners (sigma " << options.pixel_sigma_px << " px)\n"
+            << "  " << files.imu.string() << "  " << simulated.imu.measurements.size() << " IMU samples at "
+            << settings.imu_rate_hz << " Hz (EuRoC imu0 CSV)\n"
+            << "  " << files.imu_noise.string() << "  the IMU noise model (Kalibr imu.yaml)\n"
+            << "  " << files.camchain.string() << "  the cameras' intrinsics (Kalibr camchain.yaml)\n"
+            << "  " << files.target.string() << "  the target (Kalibr target yaml)\n"
+            << "  " << files.truth_camchain.string() << "  the true T_cam_imu, timeshift_cam_imu, T_cn_cnm1\n"
+            << "  " << files.truth.string() << "  gravity, biases, T_c_i and tau_c per camera\n"
+            << "  " << files.trajectory.string() << "  the true IMU trajectory T_w_i (world = target frame)\n";
+}
+
 void run_simulate(const SimulateOptions& options) {
+  if (options.calibration) return run_simulate_calibration(options);
   check_output_paths(scenario_output_paths("--out-dir", options.out_dir));
   ScenarioSettings settings;
   settings.spline_path = options.spline_path;
@@ -91,14 +136,29 @@ constexpr const char* kFooter =
     "  poses_tum.txt                         noisy poses (TUM: s, position [m], quaternion x y z w)\n"
     "  state_groundtruth_estimate0/data.csv  ground truth at the IMU times: pose (quaternion w first),\n"
     "                                        world velocity, gyro and accel biases (EuRoC ground truth)\n"
-    "  ground_truth.json                     the ground-truth spline (liespline-spline/1)";
+    "  ground_truth.json                     the ground-truth spline (liespline-spline/1)\n"
+    "With --calibration: a camera-IMU calibration recording (the rig waved over the target lying face up;\n"
+    "world = target frame, gravity (0, 0, -9.81)); default rig: TUM-VI-like stereo double-sphere 512x512;\n"
+    "with --cams its intrinsics, and T_cam_imu / timeshift_cam_imu from the file where given, else the\n"
+    "default rig's for cam0 and cam1 (later cameras need T_cam_imu in the file; their timeshift defaults to 0).\n"
+    "Output files in --out-dir:\n"
+    "  corners.csv                 detected corners (timestamp_ns,camera,corner_id,u,v; camera clock)\n"
+    "  imu0.csv                    IMU measurements (EuRoC CSV, what fit --imu reads)\n"
+    "  imu.yaml                    the IMU noise model (Kalibr imu.yaml, update_rate = the simulated rate)\n"
+    "  camchain.yaml               the cameras' intrinsics only (Kalibr camchain.yaml, the input of a calibration)\n"
+    "  aprilgrid.yaml              the target (Kalibr; checkerboard.yaml for a checkerboard --target)\n"
+    "  truth-camchain-imucam.yaml  the chain with the true T_cam_imu, timeshift_cam_imu and T_cn_cnm1\n"
+    "  truth.json                  gravity, biases at the first and last IMU sample, T_c_i (4x4) and\n"
+    "                              timeshift_cam_imu_ns per camera, the trajectory's file name\n"
+    "  truth-trajectory.json       the true IMU trajectory T_w_i (liespline-spline/1, R3xSO3)";
 
 }  // namespace
 
 void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* sim = app.add_subcommand(
-      "simulate", "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion");
+      "simulate", "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion, or "
+      "(--calibration) a camera-IMU calibration recording");
   sim->add_option("--out-dir", options->out_dir,
                   "directory to write the files to (created if needed); all of the files are written or none, "
                   "each like eval --out")
@@ -113,7 +173,8 @@ void add_simulate_command(CLI::App& app) {
           ->check(CLI::IsMember({"handheld", "drone"}))
           ->capture_default_str();
   CLI::Option* duration = sim->add_option("--duration", options->duration_s,
-                                          "built-in motion: length [s], rounded up to whole truth knot intervals")
+                                          "built-in motion or --calibration: length [s], rounded up to whole truth knot intervals "
+                                          "(--calibration: 0.02 s)")
                               ->check(positive_number(simulation::kMaxReferenceDurationS))
                               ->capture_default_str();
   CLI::Option* knots = sim->add_option("--truth-knot-spacing", options->truth_knot_spacing_s,
@@ -121,7 +182,7 @@ void add_simulate_command(CLI::App& app) {
                            ->check(seconds_duration())
                            ->capture_default_str();
   CLI::Option* start = sim->add_option("--start-ns", options->start_ns,
-                                       "built-in motion: start time, int64 ns (default a Unix-epoch time)")
+                                       "built-in motion or --calibration: start time, int64 ns (default a Unix-epoch time)")
                            ->capture_default_str();
   for (CLI::Option* built_in : {trajectory, duration, knots, start}) spline->excludes(built_in);
   sim->add_option("--seed", options->seed, "seed of every noise stream and of the built-in motion's phases")
@@ -132,20 +193,44 @@ void add_simulate_command(CLI::App& app) {
                   "default: EuRoC's ADIS16448");
   sim->add_option("--imu-rate", options->imu_rate_hz, "IMU rate [Hz] (default: rate_hz of the noise model, 200)")
       ->check(positive_number(simulation::kMaxSampleRateHz));
-  add_vector3_option(sim, "--gravity", options->gravity, "world gravity vector [m/s^2]");
+  CLI::Option* gravity = add_vector3_option(sim, "--gravity", options->gravity, "world gravity vector [m/s^2]");
   add_vector3_option(sim, "--gyro-bias", options->gyro_bias, "initial gyroscope bias [rad/s] (IMU frame)");
   add_vector3_option(sim, "--accel-bias", options->accel_bias, "initial accelerometer bias [m/s^2] (IMU frame)");
-  sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")
+  CLI::Option* pose_rate = sim->add_option("--pose-rate", options->pose_rate_hz, "pose (motion-capture) rate [Hz]")
       ->check(positive_number(simulation::kMaxSampleRateHz))
       ->capture_default_str();
-  sim->add_option("--position-sigma", options->position_sigma_m, "pose position noise per axis [m]")
+  CLI::Option* position_sigma =
+      sim->add_option("--position-sigma", options->position_sigma_m, "pose position noise per axis [m]")
       ->check(non_negative_number())
       ->capture_default_str();
-  sim->add_option("--rotation-sigma", options->rotation_sigma_rad,
-                  "pose rotation noise per axis, body frame [rad]")
+  CLI::Option* rotation_sigma =
+      sim->add_option("--rotation-sigma", options->rotation_sigma_rad, "pose rotation noise per axis, body frame [rad]")
       ->check(non_negative_number())
       ->capture_default_str();
   sim->add_flag("--quiet", options->quiet, "print nothing on success");
+  CLI::Option* calibration = sim->add_flag(
+      "--calibration", options->calibration,
+      "simulate a camera-IMU calibration recording (corners, IMU, Kalibr yaml files and the truth; see below)");
+  CLI::Option* cams = sim->add_option("--cams", options->camchain_path,
+                                      "--calibration: the cameras, a Kalibr camchain.yaml (default: a TUM-VI-like "
+                                      "stereo rig)")
+                          ->type_name("camchain.yaml");
+  CLI::Option* target = sim->add_option("--target", options->target_path,
+                                        "--calibration: the target, a Kalibr target yaml (default: AprilGrid 6x6, "
+                                        "0.088 m tags, spacing 0.3)")
+                            ->type_name("aprilgrid.yaml");
+  CLI::Option* camera_rate = sim->add_option("--camera-rate", options->camera_rate_hz,
+                                             "--calibration: every camera's frame rate [Hz]")
+                                 ->check(positive_number(simulation::kMaxSampleRateHz))
+                                 ->capture_default_str();
+  CLI::Option* pixel_sigma = sim->add_option("--pixel-sigma", options->pixel_sigma_px,
+                                             "--calibration: corner noise per pixel axis [px]")
+                                 ->check(non_negative_number())
+                                 ->capture_default_str();
+  for (CLI::Option* calibration_only : {cams, target, camera_rate, pixel_sigma}) calibration_only->needs(calibration);
+  for (CLI::Option* poses_only : {spline, trajectory, knots, pose_rate, position_sigma, rotation_sigma, gravity}) {
+    calibration->excludes(poses_only);
+  }
   sim->footer(kFooter);
   sim->callback([options] { run_simulate(*options); });
 }
