@@ -21,10 +21,8 @@
 namespace liespline {
 namespace {
 
-using test::quoted;
-using test::read_text;
-using test::ToolRun;
 namespace fs = std::filesystem;
+using test::quoted;
 
 using SimulateCalibration = test::CliTest;
 
@@ -46,7 +44,7 @@ simulation::CalibrationSimulationOptions tool_defaults(std::uint64_t seed) {
 
 TEST_F(SimulateCalibration, FilesReadBackAsTheSimulatorsRun) {
   const fs::path out = dir_ / "rec";
-  const ToolRun r = run("simulate --calibration --duration 4 --seed 7 --out-dir " + quoted(out));
+  const test::ToolRun r = run("simulate --calibration --duration 4 --seed 7 --out-dir " + quoted(out));
   ASSERT_EQ(r.status, 0) << r.err;
   for (const std::string& name : kFiles) EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
 
@@ -81,7 +79,7 @@ TEST_F(SimulateCalibration, FilesReadBackAsTheSimulatorsRun) {
   EXPECT_EQ(noise.accelerometer_random_walk, simulation::kAdis16448Noise.accelerometer_random_walk);
   EXPECT_EQ(noise.rate_hz, 200.0);
   EXPECT_FALSE(noise.T_BS);
-  EXPECT_NE(read_text(out / "imu.yaml").find("update_rate: 200"), std::string::npos);
+  EXPECT_NE(test::read_text(out / "imu.yaml").find("update_rate: 200"), std::string::npos);
 
   // camchain.yaml: the rig's intrinsics, no extrinsics.
   const io::KalibrCamchain chain = io::read_kalibr_camchain(out / "camchain.yaml");
@@ -119,7 +117,7 @@ TEST_F(SimulateCalibration, FilesReadBackAsTheSimulatorsRun) {
                                                                 1e-12));
 
   // truth.json and the trajectory it names.
-  const auto truth = nlohmann::json::parse(read_text(out / "truth.json"));
+  const auto truth = nlohmann::json::parse(test::read_text(out / "truth.json"));
   EXPECT_EQ(truth["gravity_w"], nlohmann::json({0.0, 0.0, -9.81}));
   EXPECT_EQ(truth["biases"]["first"]["gyroscope"][2].get<double>(), expected.imu.biases.front().gyroscope.z());
   EXPECT_EQ(truth["biases"]["last"]["accelerometer"][0].get<double>(), expected.imu.biases.back().accelerometer.x());
@@ -143,10 +141,10 @@ TEST_F(SimulateCalibration, SameSeedSameBytes) {
   ASSERT_EQ(run(options + quoted(dir_ / "b") + " --seed 3").status, 0);
   ASSERT_EQ(run(options + quoted(dir_ / "c") + " --seed 4").status, 0);
   for (const std::string& name : kFiles) {
-    EXPECT_EQ(read_text(dir_ / "a" / name), read_text(dir_ / "b" / name)) << name;
+    EXPECT_EQ(test::read_text(dir_ / "a" / name), test::read_text(dir_ / "b" / name)) << name;
   }
-  EXPECT_NE(read_text(dir_ / "a" / "corners.csv"), read_text(dir_ / "c" / "corners.csv"));
-  EXPECT_NE(read_text(dir_ / "a" / "imu0.csv"), read_text(dir_ / "c" / "imu0.csv"));
+  EXPECT_NE(test::read_text(dir_ / "a" / "corners.csv"), test::read_text(dir_ / "c" / "corners.csv"));
+  EXPECT_NE(test::read_text(dir_ / "a" / "imu0.csv"), test::read_text(dir_ / "c" / "imu0.csv"));
 }
 
 // --cams gives the intrinsics and, where it has them, the extrinsics; --target the board.
@@ -175,7 +173,7 @@ TEST_F(SimulateCalibration, GivenCamchainAndTarget) {
                               "target_type: 'checkerboard'\ntargetCols: 7\ntargetRows: 6\n"
                               "rowSpacingMeters: 0.05\ncolSpacingMeters: 0.05\n");
   const fs::path out = dir_ / "rec";
-  const ToolRun r = run("simulate --calibration --duration 3 --camera-rate 10 --pixel-sigma 0 --cams " + quoted(cams) +
+  const test::ToolRun r = run("simulate --calibration --duration 3 --camera-rate 10 --pixel-sigma 0 --cams " + quoted(cams) +
                         " --target " + quoted(board) + " --out-dir " + quoted(out));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(out / "checkerboard.yaml"));
@@ -205,17 +203,19 @@ TEST_F(SimulateCalibration, GivenCamchainAndTarget) {
   const std::vector<io::CornerFrame> frames = io::read_corner_observations(
       out / "corners.csv", {.corner_count = 42, .camera_count = 2, .image_sizes = {{640, 480}, {640, 480}}});
   ASSERT_FALSE(frames.empty());
-  const auto json = nlohmann::json::parse(read_text(out / "truth.json"));
+  const auto json = nlohmann::json::parse(test::read_text(out / "truth.json"));
   EXPECT_EQ(json["camera_rate_hz"].get<double>(), 10.0);
   EXPECT_EQ(json["pixel_sigma_px"].get<double>(), 0.0);
 }
 
 TEST_F(SimulateCalibration, BadOptionsAndInputs) {
   const fs::path out_dir = dir_ / "o";
+  // Each refusal: the arguments, the exit status and what stderr must say.
   const auto expect_error = [&](const std::string& args, int status, const std::string& fragment) {
-    const ToolRun r = run("simulate --out-dir " + quoted(out_dir) + " " + args);
-    EXPECT_EQ(r.status, status) << args << "\n" << r.err;
-    EXPECT_NE(r.err.find(fragment), std::string::npos) << args << "\nstderr: " << r.err << "\nlacks: " << fragment;
+    SCOPED_TRACE(args);
+    const test::ToolRun refused = run("simulate --out-dir " + quoted(out_dir) + " " + args);
+    EXPECT_EQ(refused.status, status) << refused.err;
+    EXPECT_TRUE(refused.err.find(fragment) != std::string::npos) << "stderr: " << refused.err << "lacks: " << fragment;
   };
   expect_error("--calibration --camera-rate 0", 2, "--camera-rate: 0 is invalid; it must be finite and > 0");
   expect_error("--calibration --camera-rate -20", 2, "--camera-rate: -20 is invalid");
@@ -245,7 +245,7 @@ TEST_F(SimulateCalibration, BadOptionsAndInputs) {
   expect_error("--calibration --cams " + quoted(three), 1, "cam2 has no T_cam_imu");
   EXPECT_FALSE(fs::exists(out_dir / "corners.csv"));
 
-  const ToolRun help = run("simulate --help");
+  const test::ToolRun help = run("simulate --help");
   EXPECT_EQ(help.status, 0);
   for (const std::string& name : kFiles) EXPECT_NE(help.out.find(name), std::string::npos) << name;
   EXPECT_NE(help.out.find("--calibration"), std::string::npos);
@@ -255,7 +255,7 @@ TEST_F(SimulateCalibration, BadOptionsAndInputs) {
 TEST_F(SimulateCalibration, AllOrNone) {
   const fs::path out = dir_ / "rec";
   fs::create_directories(out / "truth.json");
-  const ToolRun r = run("simulate --calibration --duration 2 --out-dir " + quoted(out));
+  const test::ToolRun r = run("simulate --calibration --duration 2 --out-dir " + quoted(out));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("truth.json"), std::string::npos) << r.err;
   for (const std::string& name : kFiles) {

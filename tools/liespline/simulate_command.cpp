@@ -141,6 +141,7 @@ constexpr const char* kFooter =
     "world = target frame, gravity (0, 0, -9.81)); default rig: TUM-VI-like stereo double-sphere 512x512;\n"
     "with --cams its intrinsics, and T_cam_imu / timeshift_cam_imu from the file where given, else the\n"
     "default rig's for cam0 and cam1 (later cameras need T_cam_imu in the file; their timeshift defaults to 0).\n"
+    "The IMU frame is the trajectory's: a T_BS in --imu-noise is not used.\n"
     "Output files in --out-dir:\n"
     "  corners.csv                 detected corners (timestamp_ns,camera,corner_id,u,v; camera clock)\n"
     "  imu0.csv                    IMU measurements (EuRoC CSV, what fit --imu reads)\n"
@@ -151,6 +152,24 @@ constexpr const char* kFooter =
     "  truth.json                  gravity, biases at the first and last IMU sample, T_c_i (4x4) and\n"
     "                              timeshift_cam_imu_ns per camera, the trajectory's file name\n"
     "  truth-trajectory.json       the true IMU trajectory T_w_i (liespline-spline/1, R3xSO3)";
+
+/// The options that only --calibration takes.
+std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions& options) {
+  return {
+      sim->add_option("--cams", options.camchain_path,
+                      "--calibration: the cameras, a Kalibr camchain.yaml (default: a TUM-VI-like stereo rig)")
+          ->type_name("camchain.yaml"),
+      sim->add_option("--target", options.target_path,
+                      "--calibration: the target, a Kalibr target yaml (default: AprilGrid 6x6, 0.088 m tags, "
+                      "spacing 0.3)")
+          ->type_name("aprilgrid.yaml"),
+      sim->add_option("--camera-rate", options.camera_rate_hz, "--calibration: every camera's frame rate [Hz]")
+          ->check(positive_number(simulation::kMaxSampleRateHz))
+          ->capture_default_str(),
+      sim->add_option("--pixel-sigma", options.pixel_sigma_px, "--calibration: corner noise per pixel axis [px]")
+          ->check(non_negative_number())
+          ->capture_default_str()};
+}
 
 }  // namespace
 
@@ -211,23 +230,7 @@ void add_simulate_command(CLI::App& app) {
   CLI::Option* calibration = sim->add_flag(
       "--calibration", options->calibration,
       "simulate a camera-IMU calibration recording (corners, IMU, Kalibr yaml files and the truth; see below)");
-  CLI::Option* cams = sim->add_option("--cams", options->camchain_path,
-                                      "--calibration: the cameras, a Kalibr camchain.yaml (default: a TUM-VI-like "
-                                      "stereo rig)")
-                          ->type_name("camchain.yaml");
-  CLI::Option* target = sim->add_option("--target", options->target_path,
-                                        "--calibration: the target, a Kalibr target yaml (default: AprilGrid 6x6, "
-                                        "0.088 m tags, spacing 0.3)")
-                            ->type_name("aprilgrid.yaml");
-  CLI::Option* camera_rate = sim->add_option("--camera-rate", options->camera_rate_hz,
-                                             "--calibration: every camera's frame rate [Hz]")
-                                 ->check(positive_number(simulation::kMaxSampleRateHz))
-                                 ->capture_default_str();
-  CLI::Option* pixel_sigma = sim->add_option("--pixel-sigma", options->pixel_sigma_px,
-                                             "--calibration: corner noise per pixel axis [px]")
-                                 ->check(non_negative_number())
-                                 ->capture_default_str();
-  for (CLI::Option* calibration_only : {cams, target, camera_rate, pixel_sigma}) calibration_only->needs(calibration);
+  for (CLI::Option* calibration_only : add_calibration_options(sim, *options)) calibration_only->needs(calibration);
   for (CLI::Option* poses_only : {spline, trajectory, knots, pose_rate, position_sigma, rotation_sigma, gravity}) {
     calibration->excludes(poses_only);
   }
