@@ -173,8 +173,8 @@ TEST_F(SimulateCalibration, GivenCamchainAndTarget) {
                               "target_type: 'checkerboard'\ntargetCols: 7\ntargetRows: 6\n"
                               "rowSpacingMeters: 0.05\ncolSpacingMeters: 0.05\n");
   const fs::path out = dir_ / "rec";
-  const test::ToolRun r = run("simulate --calibration --duration 3 --camera-rate 10 --pixel-sigma 0 --cams " + quoted(cams) +
-                        " --target " + quoted(board) + " --out-dir " + quoted(out));
+  const test::ToolRun r = run("simulate --calibration --duration 3 --camera-rate 10 --pixel-sigma 0 --cams " +
+                              quoted(cams) + " --target " + quoted(board) + " --out-dir " + quoted(out));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::is_regular_file(out / "checkerboard.yaml"));
   EXPECT_FALSE(fs::exists(out / "aprilgrid.yaml"));
@@ -223,6 +223,8 @@ TEST_F(SimulateCalibration, BadOptionsAndInputs) {
   expect_error("--calibration --pixel-sigma -0.5", 2, "--pixel-sigma: -0.5 is invalid; it must be finite and >= 0");
   expect_error("--calibration --duration 0", 2, "--duration: 0 is invalid");
   expect_error("--calibration --duration -3", 2, "--duration: -3 is invalid");
+  expect_error("--calibration --duration 0.1", 2,
+               "--duration: 0.1 is invalid with --calibration; it must be at least 0.2 s");
   // Options of the other mode.
   expect_error("--calibration --trajectory drone", 2, "--trajectory");
   expect_error("--calibration --pose-rate 50", 2, "--pose-rate");

@@ -16,6 +16,7 @@
 #include "number_checks.hpp"
 #include "simulation_scenario.hpp"
 #include "subcommands.hpp"
+#include "usage_error.hpp"
 #include "vector_option.hpp"
 
 namespace liespline::cli {
@@ -47,6 +48,13 @@ struct SimulateOptions {
 };
 
 void run_simulate_calibration(const SimulateOptions& options) {
+  // The simulator leaves the first and last frame margin of the trajectory without exposures.
+  const double margin_s = ns_to_seconds(simulation::CalibrationSimulationOptions{}.frame_margin_ns);
+  if (options.duration_s < 2.0 * margin_s) {
+    throw_usage_error("--duration: " + shortest(options.duration_s) +
+                      " is invalid with --calibration; it must be at least " + shortest(2.0 * margin_s) +
+                      " s (no exposures in the first and last " + shortest(margin_s) + " s)");
+  }
   const calibration::CalibrationTarget target = recording_target(options.target_path);
   check_output_paths(calibration_recording_output_paths("--out-dir", options.out_dir, target.type()));
   CalibrationRecordingSettings settings;
@@ -176,7 +184,8 @@ std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions
 void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* sim = app.add_subcommand(
-      "simulate", "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion, or "
+      "simulate",
+      "Simulate IMU (EuRoC CSV) and noisy pose (TUM) measurements of a spline file or a built-in motion, or "
       "(--calibration) a camera-IMU calibration recording");
   sim->add_option("--out-dir", options->out_dir,
                   "directory to write the files to (created if needed); all of the files are written or none, "
@@ -192,8 +201,8 @@ void add_simulate_command(CLI::App& app) {
           ->check(CLI::IsMember({"handheld", "drone"}))
           ->capture_default_str();
   CLI::Option* duration = sim->add_option("--duration", options->duration_s,
-                                          "built-in motion or --calibration: length [s], rounded up to whole truth knot intervals "
-                                          "(--calibration: 0.02 s)")
+                                          "built-in motion or --calibration: length [s], rounded up to whole "
+                                          "truth knot intervals (--calibration: 0.02 s)")
                               ->check(positive_number(simulation::kMaxReferenceDurationS))
                               ->capture_default_str();
   CLI::Option* knots = sim->add_option("--truth-knot-spacing", options->truth_knot_spacing_s,
@@ -201,7 +210,8 @@ void add_simulate_command(CLI::App& app) {
                            ->check(seconds_duration())
                            ->capture_default_str();
   CLI::Option* start = sim->add_option("--start-ns", options->start_ns,
-                                       "built-in motion or --calibration: start time, int64 ns (default a Unix-epoch time)")
+                                       "built-in motion or --calibration: start time, int64 ns (default a "
+                                       "Unix-epoch time)")
                            ->capture_default_str();
   for (CLI::Option* built_in : {trajectory, duration, knots, start}) spline->excludes(built_in);
   sim->add_option("--seed", options->seed, "seed of every noise stream and of the built-in motion's phases")
