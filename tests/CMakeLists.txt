@@ -111,6 +111,8 @@ if(TARGET liespline::fit)
   liespline_add_test(test_fitter_input liespline::fit GTest::gmock nlohmann_json::nlohmann_json LABEL fit)
   liespline_add_test(test_fit_real_data liespline::fit LABEL fit)
   liespline_add_test(test_fit_defaults liespline::fit GTest::gmock LABEL fit)
+  # The camera-IMU calibration problem on a simulated stereo recording, and its refusals.
+  liespline_add_test(test_camera_imu_calibration liespline::fit LABEL fit)
 endif()
 
 # Sanitizer and unoptimised builds run 5-20x slower: the fitting tests then fit shorter excerpts
@@ -123,6 +125,7 @@ endfunction()
 liespline_short_fits_in_slow_builds(test_fit_real_data)
 liespline_short_fits_in_slow_builds(test_fitter)
 liespline_short_fits_in_slow_builds(test_fit_defaults)
+liespline_short_fits_in_slow_builds(test_camera_imu_calibration)
 
 # Simulators (header-only) and more end-to-end tests of the tool, one executable per subcommand family.
 liespline_add_test(test_simulation LABEL numerics)

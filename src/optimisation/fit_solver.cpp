@@ -11,30 +11,10 @@
 #include <vector>
 
 #include "fit_problem.hpp"
+#include "solver_support.hpp"
 
 namespace liespline::fitting {
 namespace {
-
-/// Forwards Ceres' iterations to FitOptions::progress; an exception from the callback aborts
-/// the solve and is rethrown after it (it must not cross Ceres' frames).
-class ProgressCallback final : public ceres::IterationCallback {
- public:
-  explicit ProgressCallback(const std::function<void(const FitProgress&)>& progress) : progress_(progress) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    try {
-      progress_(FitProgress{s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.cumulative_time_in_seconds,
-                            s.step_is_successful});
-      return ceres::SOLVER_CONTINUE;
-    } catch (...) {
-      error = std::current_exception();
-      return ceres::SOLVER_ABORT;
-    }
-  }
-  std::exception_ptr error;
-
- private:
-  const std::function<void(const FitProgress&)>& progress_;
-};
 
 // The gaps as the spline file keeps them: clipped to the valid interval, sorted by their start.
 std::vector<MeasurementGap> gaps_inside(std::vector<MeasurementGap> gaps, TimeNs t_min_ns, TimeNs t_max_ns) {
@@ -47,20 +27,6 @@ std::vector<MeasurementGap> gaps_inside(std::vector<MeasurementGap> gaps, TimeNs
   std::stable_sort(gaps.begin(), gaps.end(),
                    [](const MeasurementGap& a, const MeasurementGap& b) { return a.begin_ns < b.begin_ns; });
   return gaps;
-}
-
-ceres::Solver::Options solver_options(const FitOptions& options) {
-  ceres::Solver::Options solver;
-  solver.minimizer_type = ceres::TRUST_REGION;
-  solver.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver.num_threads = options.threads;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = options.function_tolerance;
-  solver.gradient_tolerance = options.gradient_tolerance;
-  solver.parameter_tolerance = options.parameter_tolerance;
-  solver.logging_type = ceres::SILENT;
-  return solver;
 }
 
 /// Adds one solve's summary to the report (times and iterations sum over solves).

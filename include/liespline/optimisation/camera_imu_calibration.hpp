@@ -1,0 +1,143 @@
+#pragma once
+// Camera–IMU calibration (issue 13 item 5): the extrinsics T_c_i and clock offsets τ_c of one or
+// more cameras relative to an IMU, jointly with the IMU's trajectory (a spline), gravity and
+// constant gyroscope and accelerometer biases, from calibration-target corners and IMU samples.
+//
+//   CameraImuCalibrationInput input{frames, target, {{intrinsics0}, {intrinsics1}}, imu, noise};
+//   const CameraImuCalibrationResult result = calibrate_camera_imu(input);
+//
+// Conventions (corner_residual.hpp): T_c_i maps IMU-frame points into the camera frame (Kalibr's
+// T_cam_imu); τ_c is Kalibr's timeshift_cam_imu, t_imu = t_cam + τ_c; the world is the target
+// frame; the spline carries T_w_i(t) on the IMU clock. Intrinsics are held fixed.
+//
+// Steps (docs/calibration.md, "The calibration problem"):
+//  1. per frame T_c_t from the unprojected corners (estimate_planar_pose); frames it rejects are
+//     skipped and counted;
+//  2. per camera the angular rates between consecutive frames, Log(R_k⁻¹R_{k+1})/Δt, against the
+//     gyroscope's mean over the same interval: τ_c by cross-correlating the angular speeds
+//     (estimate_time_offset), then R_c_i and a gyroscope bias (estimate_camera_imu_rotation);
+//     the translation of T_c_i starts at 0 (as Kalibr's does) unless a start value is given;
+//  3. the spline's control points from the IMU poses T_w_c·T_c_i of the first camera,
+//     interpolated at the control points' times; gravity from the mean of R_w_i·a_meas over the
+//     recording (its mean acceleration is small); accelerometer bias 0;
+//  4. one Levenberg–Marquardt solve of everything: corner residuals (one batch block per camera
+//     frame, Huber per corner) and gyroscope/accelerometer residuals (one batch block per knot
+//     interval); re-solved (at most kMaxCalibrationSolves times) while τ_c moves frames across knots;
+//  5. T_c_i and τ_c with their posterior σ from ceres::Covariance (SPARSE_QR).
+//
+// Compiled for the split R³ × SO(3) trajectory at order 5 (the paper's Table 3: K = 5,
+// Δt = 10 ms); other models and orders are refused with InvalidArgument. This header is Ceres-free.
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "liespline/calibration/calibration_target.hpp"
+#include "liespline/camera/camera_models.hpp"
+#include "liespline/core/time.hpp"
+#include "liespline/groups/se3.hpp"
+#include "liespline/io/corner_observations.hpp"
+#include "liespline/measurements/imu_noise.hpp"
+#include "liespline/measurements/samples.hpp"
+#include "liespline/optimisation/trajectory_fitter.hpp"
+
+namespace liespline {
+
+/// The trajectory order calibrate_camera_imu is compiled for.
+inline constexpr int kCalibrationOrder = 5;
+/// The most solves (the first, then again while τ_c moves frames across knots).
+inline constexpr int kMaxCalibrationSolves = 3;
+
+/// One camera: its fixed intrinsics and optional start values.
+struct CalibrationCamera {
+  CameraIntrinsics intrinsics;
+  std::optional<SE3d> initial_camera_from_imu;  ///< T_c_i; unset: from the angular rates, translation 0
+  std::optional<double> initial_time_offset_s;  ///< τ_c [s]; unset: by cross-correlation
+};
+
+struct CameraImuCalibrationInput {
+  /// Corner frames of all cameras (CornerFrame::camera indexes `cameras`), camera clock, any order.
+  std::vector<io::CornerFrame> frames;
+  calibration::CalibrationTarget target{calibration::AprilGrid{}};
+  std::vector<CalibrationCamera> cameras;
+  /// IMU samples, strictly increasing times, covering the frames (on the IMU clock).
+  std::vector<ImuSample> imu;
+  ImuNoise imu_noise;  ///< densities and rate_hz as in sensor.yaml (T_BS is not used)
+  double gravity_magnitude = 9.81;  ///< |g| [m/s²], held fixed; its direction is estimated
+};
+
+struct CameraImuCalibrationOptions {
+  TrajectoryModel model = TrajectoryModel::kSplit;  ///< only kSplit is compiled
+  int order = kCalibrationOrder;                    ///< only kCalibrationOrder is compiled
+  TimeNs knot_spacing_ns = 10'000'000;              ///< Δt, the paper's 10 ms
+  /// σ of a corner per pixel axis. 1 px: a corner detector on real images is good to a few tenths
+  /// of a pixel at best and worse under blur; too small a σ would let the corners drown the IMU
+  /// and shrink the posterior σ below what the data support.
+  double pixel_sigma_px = 1.0;
+  bool huber = true;          ///< Huber loss on each corner
+  double huber_scale = 2.0;   ///< [σ]: corners beyond 2σ count linearly (Gaussian: ~14 % of them)
+  int min_frames = 10;        ///< usable frames (planar pose accepted) every camera must have
+  double max_time_offset_s = 0.05;  ///< |τ_c| bound of the search and of the solve
+  double min_excitation_rad_s = 0.05;  ///< RMS rate every axis must see (estimate_camera_imu_rotation)
+  int threads = 1;
+  int max_iterations = 50;
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-10;
+  bool compute_covariance = true;  ///< the posterior σ of T_c_i and τ_c
+  std::function<void(const FitProgress&)> progress;  ///< once per solver iteration
+};
+
+/// A corner error component beyond this many σ after the solve counts as an outlier.
+inline constexpr double kCornerOutlierSigmas = 3.0;
+
+struct CalibratedCamera {
+  SE3d camera_from_imu;                 ///< T_c_i
+  SE3d initial_camera_from_imu;         ///< its start value
+  /// Posterior σ of T_c_i in its tangent (ρ, φ) [m, rad] at T_c_i·Exp(δ); unset without covariance.
+  std::optional<Eigen::Matrix<double, 6, 1>> camera_from_imu_sigma;
+  double time_offset_s = 0.0;           ///< τ_c
+  double initial_time_offset_s = 0.0;   ///< its start value
+  std::optional<double> time_offset_sigma_s;
+  std::size_t frames = 0;               ///< frames of this camera in the input
+  std::size_t frames_used = 0;          ///< in the solve
+  std::size_t frames_rejected = 0;      ///< refused by the planar pose (not used at all)
+  std::size_t frames_outside = 0;       ///< t + τ_c outside the spline (dropped before the solve)
+  std::size_t corners = 0;              ///< corners in the solve
+  double reprojection_rms_px = 0.0;     ///< √(mean of the squared error components) [px]
+  std::size_t outliers = 0;             ///< corners with a component beyond kCornerOutlierSigmas·σ
+};
+
+struct CameraImuCalibrationResult {
+  std::vector<CalibratedCamera> cameras;
+  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();      ///< [rad/s], IMU frame
+  Eigen::Vector3d accelerometer_bias = Eigen::Vector3d::Zero();  ///< [m/s²], IMU frame
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();             ///< world (target) frame [m/s²]
+  double gyroscope_normalised_rms = 0.0;      ///< RMS of the whitened gyroscope residual components
+  double accelerometer_normalised_rms = 0.0;  ///< the same for the accelerometer
+  std::size_t imu_samples = 0;                ///< inside the spline, used
+  TimeNs t_min_ns = 0, t_max_ns = 0, dt_ns = 0;  ///< the spline's interval and knot spacing
+  std::size_t num_control_points = 0;
+  int iterations = 0;          ///< LM iterations over all solves
+  int solves = 0;
+  double initial_cost = 0.0;   ///< ½‖r‖² at the start of the first solve (robust loss applied)
+  double final_cost = 0.0;     ///< at the end of the last
+  std::string termination;
+  bool converged = false;
+  double initialisation_time_s = 0.0, solve_time_s = 0.0, covariance_time_s = 0.0;  ///< wall clock
+};
+
+/// Throws InvalidArgument (naming what is missing) for: no cameras, a frame of an unknown camera
+/// or with a corner id off the target, invalid intrinsics, a model or order not compiled, a
+/// camera with fewer than options.min_frames usable frames, IMU samples not strictly increasing
+/// or not covering the frames' span (within max_time_offset_s), a τ_c the angular speeds do not
+/// determine (no start value), too little rotation about some axis (the rotation step names it),
+/// or options out of range.
+CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
+                                                const CameraImuCalibrationOptions& options = {});
+
+}  // namespace liespline

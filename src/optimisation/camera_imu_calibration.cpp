@@ -1,0 +1,568 @@
+// The camera–IMU calibration problem (camera_imu_calibration.hpp): initialisation from the
+// planar poses and angular rates, then one joint Ceres problem over the split spline of order
+// kCalibrationOrder, the cameras' T_c_i and τ_c, gravity and constant IMU biases.
+
+#include "liespline/optimisation/camera_imu_calibration.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/sphere_manifold.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <tuple>
+#include <utility>
+
+#include "liespline/calibration/camera_imu_rotation.hpp"
+#include "liespline/calibration/planar_pose.hpp"
+#include "liespline/calibration/time_offset_correlation.hpp"
+#include "liespline/optimisation/lie_group_manifold.hpp"
+#include "liespline/optimisation/residuals/corner_residual.hpp"
+#include "liespline/optimisation/residuals/imu_residuals.hpp"
+#include "liespline/optimisation/residuals/segment_batch.hpp"
+#include "liespline/optimisation/sqrt_information.hpp"
+#include "liespline/spline/knot_grid.hpp"
+#include "solver_support.hpp"
+
+namespace liespline {
+namespace {
+
+constexpr int K = kCalibrationOrder;
+using Model = SplitPoseModel<K>;
+using Gyroscope = GyroscopeResidual<Model, ResidualOptions{.bias_order = 1}>;
+using Accelerometer = AccelerometerResidual<Model, ResidualOptions{.bias_order = 1, .estimate_gravity = true}>;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+/// A camera frame with its target pose from the planar-pose step.
+struct PosedFrame {
+  const io::CornerFrame* frame;
+  SE3d world_from_camera;  // T_w_c = T_c_t⁻¹ (world = target)
+};
+
+/// What the initialisation found for one camera.
+struct CameraStart {
+  std::vector<PosedFrame> frames;  // time order
+  std::size_t rejected = 0;
+  SE3d camera_from_imu;
+  double time_offset_s = 0.0;
+  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
+};
+
+void check_input(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options) {
+  if (options.model != TrajectoryModel::kSplit || options.order != kCalibrationOrder) {
+    throw InvalidArgument("camera-IMU calibration: only the split model at order " + std::to_string(kCalibrationOrder) +
+                          " is compiled (model and order as given are not)");
+  }
+  if (input.cameras.empty()) throw InvalidArgument("camera-IMU calibration: no cameras given");
+  if (!(options.knot_spacing_ns > 0) || !(options.pixel_sigma_px > 0.0) || !std::isfinite(options.pixel_sigma_px) ||
+      !(options.huber_scale > 0.0) || options.min_frames < 2 || !(options.max_time_offset_s > 0.0) ||
+      options.threads < 1 || options.max_iterations < 1 || !(input.gravity_magnitude > 0.0)) {
+    throw InvalidArgument("camera-IMU calibration: options out of range (knot spacing, pixel sigma, Huber scale and "
+                          "max time offset must be > 0, min_frames >= 2, threads and max_iterations >= 1, "
+                          "gravity magnitude > 0)");
+  }
+  for (const CalibrationCamera& camera : input.cameras) camera.intrinsics.check();
+  for (const io::CornerFrame& frame : input.frames) {
+    if (frame.camera < 0 || frame.camera >= static_cast<int>(input.cameras.size())) {
+      throw InvalidArgument("camera-IMU calibration: a frame at " + std::to_string(frame.t_ns) + " ns names camera " +
+                            std::to_string(frame.camera) + ", but " + std::to_string(input.cameras.size()) +
+                            " cameras are given");
+    }
+    for (const io::CornerPixel& corner : frame.corners) {
+      if (!input.target.is_valid_corner(corner.corner_id)) {
+        throw InvalidArgument("camera-IMU calibration: corner id " + std::to_string(corner.corner_id) + " of the frame at " +
+                              std::to_string(frame.t_ns) + " ns is not on the target");
+      }
+    }
+  }
+  if (input.imu.size() < 3) throw InvalidArgument("camera-IMU calibration: fewer than 3 IMU samples");
+  for (std::size_t n = 1; n < input.imu.size(); ++n) {
+    if (input.imu[n].t_ns <= input.imu[n - 1].t_ns) {
+      throw InvalidArgument("camera-IMU calibration: IMU sample " + std::to_string(n) +
+                            " is not later than the one before; times must increase strictly");
+    }
+  }
+  imu_weights(input.imu_noise);  // throws for densities or a rate that are not > 0
+}
+
+/// Step 1: T_c_t per frame of `camera`, frames in time order.
+CameraStart posed_frames(const CameraImuCalibrationInput& input, int camera) {
+  CameraStart start;
+  std::vector<const io::CornerFrame*> frames;
+  for (const io::CornerFrame& frame : input.frames) {
+    if (frame.camera == camera) frames.push_back(&frame);
+  }
+  std::sort(frames.begin(), frames.end(), [](const auto* a, const auto* b) { return a->t_ns < b->t_ns; });
+  const CameraIntrinsics& intrinsics = input.cameras[camera].intrinsics;
+  for (const io::CornerFrame* frame : frames) {
+    std::vector<Eigen::Vector3d> points, bearings;
+    for (const io::CornerPixel& corner : frame->corners) {
+      Eigen::Vector3d bearing;
+      if (!intrinsics.unproject(corner.pixel, &bearing)) continue;
+      points.push_back(input.target.corner_position(corner.corner_id));
+      bearings.push_back(bearing.normalized());
+    }
+    try {
+      const calibration::PlanarPoseResult pose = calibration::estimate_planar_pose(points, bearings);
+      if (pose.valid) {
+        start.frames.push_back({frame, pose.camera_from_target.inverse()});
+        continue;
+      }
+    } catch (const InvalidArgument&) {
+      // too few or collinear corners: the frame has no pose
+    }
+    ++start.rejected;
+  }
+  return start;
+}
+
+/// The IMU gyroscope's mean over [t0, t1] (IMU clock); false without samples there.
+bool mean_gyroscope(const std::vector<ImuSample>& imu, TimeNs t0, TimeNs t1, Eigen::Vector3d* mean) {
+  auto it = std::lower_bound(imu.begin(), imu.end(), t0, [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (; it != imu.end() && it->t_ns <= t1; ++it, ++count) sum += it->gyro;
+  if (count == 0) return false;
+  *mean = sum / count;
+  return true;
+}
+
+/// Step 2: τ_c and R_c_i (and a gyroscope bias) from the angular rates between consecutive frames.
+void rotation_and_time_offset(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+                              int camera, CameraStart& start) {
+  const std::string name = "camera-IMU calibration: camera " + std::to_string(camera);
+  const auto& frames = start.frames;
+  // Rates over intervals longer than a few frame periods (a rejected frame between) are a chord
+  // of the motion, not its rate: they are left out.
+  std::vector<TimeNs> spacing;
+  for (std::size_t k = 1; k < frames.size(); ++k) spacing.push_back(frames[k].frame->t_ns - frames[k - 1].frame->t_ns);
+  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+  const TimeNs longest = 5 * spacing[spacing.size() / 2] / 2;
+  struct Rate {
+    TimeNs t0, t1;
+    Eigen::Vector3d omega;
+  };
+  std::vector<Rate> rates;
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    const TimeNs t0 = frames[k - 1].frame->t_ns, t1 = frames[k].frame->t_ns;
+    if (t1 - t0 > longest) continue;
+    const SO3d step = frames[k - 1].world_from_camera.rotation().inverse() * frames[k].world_from_camera.rotation();
+    rates.push_back({t0, t1, step.log() / ns_to_seconds(t1 - t0)});
+  }
+  if (input.cameras[camera].initial_time_offset_s) {
+    start.time_offset_s = *input.cameras[camera].initial_time_offset_s;
+  } else {
+    // The camera's speed is the mean over a frame interval, stamped at its middle; the IMU's is
+    // sampled at its rate. The frame-rate signal smooths the peaks (docs/calibration.md gives the
+    // resulting bias); the joint solve removes what is left.
+    std::vector<calibration::ScalarSample> camera_speed, imu_speed;
+    for (const Rate& r : rates) camera_speed.push_back({r.t0 + (r.t1 - r.t0) / 2, r.omega.norm()});
+    for (const ImuSample& s : input.imu) imu_speed.push_back({s.t_ns, s.gyro.norm()});
+    if (camera_speed.size() < 3) throw InvalidArgument(name + ": fewer than 3 consecutive frames for the angular rates");
+    const calibration::TimeOffsetResult tau = calibration::estimate_time_offset(
+        camera_speed, imu_speed, {.max_offset_ns = seconds_to_ns(options.max_time_offset_s)});
+    if (!tau.valid) {
+      throw InvalidArgument(name + ": the time offset is not determined by the angular speeds (" + tau.why_not +
+                            "); give initial_time_offset_s");
+    }
+    start.time_offset_s = tau.offset_s;
+  }
+  const TimeNs tau_ns = seconds_to_ns(start.time_offset_s);
+  std::vector<Eigen::Vector3d> camera_rates, imu_rates;
+  for (const Rate& r : rates) {
+    Eigen::Vector3d gyro;
+    if (!mean_gyroscope(input.imu, r.t0 + tau_ns, r.t1 + tau_ns, &gyro)) continue;
+    camera_rates.push_back(r.omega);
+    imu_rates.push_back(gyro);
+  }
+  if (camera_rates.size() < 3) throw InvalidArgument(name + ": fewer than 3 frame intervals with IMU samples");
+  const calibration::CameraImuRotationResult rotation = calibration::estimate_camera_imu_rotation(
+      camera_rates, imu_rates, {.estimate_gyro_bias = true, .min_excitation_rad_s = options.min_excitation_rad_s});
+  if (!rotation.valid) throw InvalidArgument(name + ": too little rotation for the calibration: " + rotation.why_not);
+  start.gyroscope_bias = rotation.gyro_bias;
+  start.camera_from_imu = input.cameras[camera].initial_camera_from_imu.value_or(
+      SE3d(rotation.camera_from_imu, Eigen::Vector3d::Zero()));
+}
+
+/// T_w_i at time t (IMU clock) between the IMU poses of a camera's frames: geodesic between the
+/// neighbours, clamped at the ends.
+SE3d interpolated_pose(const std::vector<std::pair<TimeNs, SE3d>>& poses, TimeNs t) {
+  if (t <= poses.front().first) return poses.front().second;
+  if (t >= poses.back().first) return poses.back().second;
+  const auto next = std::lower_bound(poses.begin(), poses.end(), t, [](const auto& p, TimeNs s) { return p.first < s; });
+  const auto& [t1, X1] = *next;
+  const auto& [t0, X0] = *(next - 1);
+  const double a = static_cast<double>(t - t0) / static_cast<double>(t1 - t0);
+  const SO3d R = X0.rotation() * SO3d::exp(a * (X0.rotation().inverse() * X1.rotation()).log());
+  return SE3d(R, (1.0 - a) * X0.translation() + a * X1.translation());
+}
+
+/// The unknowns: the spline's control points and the calibration blocks.
+struct Unknowns {
+  KnotGrid grid;
+  std::vector<Eigen::Vector4d> rotations;  // SO3 control points [q]
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Eigen::Matrix<double, 7, 1>> camera_from_imu;  // per camera [q, t]
+  std::vector<double> tau0_s, delta_tau_s;                   // τ_c = τ0 + δτ; frames placed at t + τ0
+  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accelerometer_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+
+  void append_trajectory(std::size_t first, bool rotation, bool position, std::vector<double*>& blocks) {
+    for (int j = 0; rotation && j < K; ++j) blocks.push_back(rotations[first + j].data());
+    for (int j = 0; position && j < K; ++j) blocks.push_back(positions[first + j].data());
+  }
+};
+
+/// The corner residuals of one camera frame, with the blocks they read.
+template <class Camera>
+struct FrameBlock {
+  int camera;
+  std::vector<CornerResidual<Model, Camera>> corners;
+  std::vector<double*> blocks;
+};
+
+/// The residuals of the problem, as built for the current τ0 (rebuilt when frames change segment).
+class CalibrationProblem {
+ public:
+  CalibrationProblem(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+                     Unknowns& x)
+      : input_(input), options_(options), x_(x), huber_(options.huber_scale) {}
+
+  /// Builds the problem; per camera the frames used, dropped and the corners.
+  void build(std::vector<CalibratedCamera>& cameras) {
+    // The manifolds are members shared by many blocks: the problem must not delete them.
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_ = std::make_unique<ceres::Problem>(problem_options);
+    add_imu();
+    for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
+      cameras[c].frames_used = cameras[c].frames_outside = cameras[c].corners = 0;
+      visit_camera_model(input_.cameras[c].intrinsics.kind, [&]<class Camera>() { add_camera<Camera>(int(c), cameras[c]); });
+    }
+    for (auto& R : x_.rotations) {
+      if (problem_->HasParameterBlock(R.data())) problem_->SetManifold(R.data(), &so3_manifold_);
+    }
+    problem_->SetManifold(x_.gravity.data(), &sphere_manifold_);
+    for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
+      if (!problem_->HasParameterBlock(x_.camera_from_imu[c].data())) continue;
+      problem_->SetManifold(x_.camera_from_imu[c].data(), &se3_manifold_);
+      problem_->SetParameterLowerBound(&x_.delta_tau_s[c], 0, -options_.max_time_offset_s - x_.tau0_s[c]);
+      problem_->SetParameterUpperBound(&x_.delta_tau_s[c], 0, options_.max_time_offset_s - x_.tau0_s[c]);
+    }
+  }
+
+  ceres::Problem& problem() { return *problem_; }
+
+  /// Whether some frame's t + τ_c left the segment it was placed on.
+  bool frames_left_their_segments() const {
+    bool left = false;
+    for_each_frame([&](const auto& f) {
+      left = left || !f.corners.front().location().contains(x_.delta_tau_s[f.camera]);
+    });
+    return left;
+  }
+
+  /// Reprojection RMS and outliers per camera; normalised IMU RMS.
+  void statistics(CameraImuCalibrationResult& result) const {
+    std::vector<double> sum(input_.cameras.size(), 0.0);
+    std::vector<std::size_t> components(input_.cameras.size(), 0);
+    for (auto& camera : result.cameras) camera.outliers = 0;
+    for_each_frame([&](const auto& f) {
+      for (const auto& corner : f.corners) {
+        Eigen::Vector2d r;
+        if (!corner(f.blocks.data(), r.data())) continue;
+        sum[f.camera] += r.squaredNorm() * options_.pixel_sigma_px * options_.pixel_sigma_px;
+        components[f.camera] += 2;
+        if (r.cwiseAbs().maxCoeff() > kCornerOutlierSigmas) ++result.cameras[f.camera].outliers;
+      }
+    });
+    for (std::size_t c = 0; c < sum.size(); ++c) {
+      result.cameras[c].reprojection_rms_px = components[c] ? std::sqrt(sum[c] / double(components[c])) : 0.0;
+    }
+    result.gyroscope_normalised_rms = imu_rms(gyroscope_);
+    result.accelerometer_normalised_rms = imu_rms(accelerometer_);
+  }
+
+ private:
+  template <class Residual>
+  static double imu_rms(const std::vector<std::pair<std::vector<Residual>, std::vector<double*>>>& batches) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const auto& [samples, blocks] : batches) {
+      for (const Residual& s : samples) {
+        Eigen::Vector3d r;
+        s(blocks.data(), r.data());
+        sum += r.squaredNorm();
+        n += 3;
+      }
+    }
+    return n ? std::sqrt(sum / double(n)) : 0.0;
+  }
+
+  void add_imu() {
+    const ImuWeights W = imu_weights(input_.imu_noise);
+    std::map<std::size_t, std::vector<Gyroscope>> gyroscope;
+    std::map<std::size_t, std::vector<Accelerometer>> accelerometer;
+    const ImuCalibration calibration{.gravity = x_.gravity};
+    for (const ImuSample& s : input_.imu) {
+      if (!x_.grid.contains(s.t_ns)) continue;
+      const SegmentLocation at = locate(x_.grid, s.t_ns);
+      gyroscope[at.index].emplace_back(at, s.gyro, W.gyroscope, calibration);
+      accelerometer[at.index].emplace_back(at, s.accel, W.accelerometer, calibration);
+    }
+    gyroscope_.clear();
+    accelerometer_.clear();
+    for (auto& [index, samples] : gyroscope) {
+      std::vector<double*> blocks;
+      x_.append_trajectory(index, true, false, blocks);
+      blocks.push_back(x_.gyroscope_bias.data());
+      problem_->AddResidualBlock(new SegmentBatchCostFunction<Gyroscope>(samples), nullptr, blocks);
+      gyroscope_.emplace_back(std::move(samples), std::move(blocks));
+    }
+    for (auto& [index, samples] : accelerometer) {
+      std::vector<double*> blocks;
+      x_.append_trajectory(index, true, true, blocks);
+      blocks.push_back(x_.accelerometer_bias.data());
+      blocks.push_back(x_.gravity.data());
+      problem_->AddResidualBlock(new SegmentBatchCostFunction<Accelerometer>(samples), nullptr, blocks);
+      accelerometer_.emplace_back(std::move(samples), std::move(blocks));
+    }
+  }
+
+  template <class Camera>
+  void add_camera(int c, CalibratedCamera& out) {
+    auto& frames = std::get<std::vector<FrameBlock<Camera>>>(frames_);
+    std::erase_if(frames, [c](const FrameBlock<Camera>& f) { return f.camera == c; });
+    CameraCalibration<Camera> fixed;
+    fixed.camera_from_imu = SE3d::from_parameters(x_.camera_from_imu[c]);
+    fixed.intrinsics = input_.cameras[c].intrinsics.template fixed_size_parameters<Camera>();
+    const auto W = sqrt_information_from_sigma<2>(options_.pixel_sigma_px);
+    const TimeNs tau0_ns = seconds_to_ns(x_.tau0_s[c]);
+    for (const PosedFrame& posed : (*posed_)[c].frames) {
+      const TimeNs t = posed.frame->t_ns + tau0_ns;
+      if (!x_.grid.contains(t)) {
+        ++out.frames_outside;
+        continue;
+      }
+      FrameBlock<Camera> f{c, {}, {}};
+      const SegmentLocation at = locate(x_.grid, t);
+      for (const io::CornerPixel& corner : posed.frame->corners) {
+        f.corners.emplace_back(at, input_.target.corner_position(corner.corner_id), corner.pixel, W, fixed);
+      }
+      x_.append_trajectory(at.index, true, true, f.blocks);
+      f.blocks.push_back(x_.camera_from_imu[c].data());
+      f.blocks.push_back(&x_.delta_tau_s[c]);
+      problem_->AddResidualBlock(new SegmentBatchCostFunction<CornerResidual<Model, Camera>>(
+                                     f.corners, options_.huber ? &huber_ : nullptr),
+                                 nullptr, f.blocks);
+      ++out.frames_used;
+      out.corners += f.corners.size();
+      frames.push_back(std::move(f));
+    }
+  }
+
+  template <class Visitor>
+  void for_each_frame(Visitor&& visit) const {
+    std::apply([&](const auto&... lists) { (..., [&] { for (const auto& f : lists) visit(f); }()); }, frames_);
+  }
+
+  template <class... Cameras>
+  using FrameLists = std::tuple<std::vector<FrameBlock<Cameras>>...>;
+  template <class List>
+  struct FrameListsOf;
+  template <class... Cameras>
+  struct FrameListsOf<CameraModelList<Cameras...>> {
+    using type = FrameLists<Cameras...>;
+  };
+
+ public:
+  const std::vector<CameraStart>* posed_ = nullptr;
+
+ private:
+  const CameraImuCalibrationInput& input_;
+  const CameraImuCalibrationOptions& options_;
+  Unknowns& x_;
+  ceres::HuberLoss huber_;
+  LieGroupManifold<SO3d> so3_manifold_;
+  LieGroupManifold<SE3d> se3_manifold_;
+  ceres::SphereManifold<3> sphere_manifold_;
+  std::unique_ptr<ceres::Problem> problem_;
+  typename FrameListsOf<CameraModelTypes>::type frames_;
+  std::vector<std::pair<std::vector<Gyroscope>, std::vector<double*>>> gyroscope_;
+  std::vector<std::pair<std::vector<Accelerometer>, std::vector<double*>>> accelerometer_;
+};
+
+/// Step 3: the knot grid over the frames' IMU times and the start values of the unknowns.
+Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+                      const std::vector<CameraStart>& starts) {
+  // The frames' times on the camera clocks widened by the largest |τ_c|, where the IMU has
+  // samples: room for τ_c to move every frame, and knots that do not depend on the start values
+  // of τ_c (so that solves from different starts solve the same problem).
+  TimeNs first = std::numeric_limits<TimeNs>::max(), last = std::numeric_limits<TimeNs>::min();
+  for (const CameraStart& s : starts) {
+    first = std::min(first, s.frames.front().frame->t_ns);
+    last = std::max(last, s.frames.back().frame->t_ns);
+  }
+  const TimeNs margin = seconds_to_ns(options.max_time_offset_s);
+  first = std::max(first - margin, input.imu.front().t_ns);
+  last = std::min(last + margin, input.imu.back().t_ns);
+  Unknowns x{KnotGrid::covering(first, last, options.knot_spacing_ns, K)};
+  // The IMU poses of the first camera's frames, T_w_i = T_w_c·T_c_i at t + τ_c.
+  std::vector<std::pair<TimeNs, SE3d>> poses;
+  const TimeNs tau0 = seconds_to_ns(starts.front().time_offset_s);
+  for (const PosedFrame& f : starts.front().frames) {
+    poses.emplace_back(f.frame->t_ns + tau0, f.world_from_camera * starts.front().camera_from_imu);
+  }
+  // A control point of a uniform spline of order K weighs most at t0 + (m − (K − 2)/2)·Δt.
+  for (std::size_t m = 0; m < x.grid.num_control_points; ++m) {
+    const double offset = (static_cast<double>(m) - 0.5 * (K - 2)) * static_cast<double>(x.grid.dt_ns);
+    const SE3d X = interpolated_pose(poses, x.grid.t0_ns + static_cast<TimeNs>(std::llround(offset)));
+    x.rotations.push_back(X.rotation().parameters());
+    x.positions.push_back(X.translation());
+  }
+  // The mean specific force in the world is −g plus the mean acceleration, which is small over a
+  // recording that starts and ends at low speed.
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  for (const ImuSample& s : input.imu) {
+    if (s.t_ns >= poses.front().first && s.t_ns <= poses.back().first)
+      up += interpolated_pose(poses, s.t_ns).rotation().act(s.accel);
+  }
+  x.gravity = -up.normalized() * input.gravity_magnitude;
+  x.gyroscope_bias = starts.front().gyroscope_bias;
+  for (const CameraStart& s : starts) {
+    x.camera_from_imu.push_back(s.camera_from_imu.parameters());
+    x.tau0_s.push_back(s.time_offset_s);
+    x.delta_tau_s.push_back(0.0);
+  }
+  return x;
+}
+
+/// Step 5: posterior σ of T_c_i (tangent) and τ_c per camera.
+void posterior_sigmas(ceres::Problem& problem, Unknowns& x, std::vector<CalibratedCamera>& cameras) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
+    blocks.emplace_back(x.camera_from_imu[c].data(), x.camera_from_imu[c].data());
+    blocks.emplace_back(&x.delta_tau_s[c], &x.delta_tau_s[c]);
+  }
+  if (!covariance.Compute(blocks, &problem)) return;  // rank-deficient: left unset
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
+    double variance = 0.0;
+    if (covariance.GetCovarianceBlockInTangentSpace(x.camera_from_imu[c].data(), x.camera_from_imu[c].data(),
+                                                    C.data()) &&
+        C.allFinite()) {
+      cameras[c].camera_from_imu_sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();
+    }
+    if (covariance.GetCovarianceBlock(&x.delta_tau_s[c], &x.delta_tau_s[c], &variance) && std::isfinite(variance) &&
+        variance >= 0.0) {
+      cameras[c].time_offset_sigma_s = std::sqrt(variance);
+    }
+  }
+}
+
+}  // namespace
+
+CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
+                                                const CameraImuCalibrationOptions& options) {
+  const Clock::time_point start = Clock::now();
+  check_input(input, options);
+  CameraImuCalibrationResult result;
+  result.cameras.resize(input.cameras.size());
+  std::vector<CameraStart> starts;
+  for (int c = 0; c < static_cast<int>(input.cameras.size()); ++c) {
+    starts.push_back(posed_frames(input, c));
+    CalibratedCamera& out = result.cameras[c];
+    out.frames = starts.back().frames.size() + starts.back().rejected;
+    out.frames_rejected = starts.back().rejected;
+    if (starts.back().frames.size() < static_cast<std::size_t>(options.min_frames)) {
+      throw InvalidArgument("camera-IMU calibration: camera " + std::to_string(c) + " has " +
+                            std::to_string(starts.back().frames.size()) + " usable frames (" +
+                            std::to_string(out.frames) + " given, " + std::to_string(out.frames_rejected) +
+                            " without a target pose); at least " + std::to_string(options.min_frames) + " are needed");
+    }
+    // The IMU must cover the frames (up to the largest clock offset allowed) for the rates and the spline.
+    const TimeNs slack = seconds_to_ns(options.max_time_offset_s);
+    const TimeNs first = starts.back().frames.front().frame->t_ns, last = starts.back().frames.back().frame->t_ns;
+    if (input.imu.front().t_ns > first + slack || input.imu.back().t_ns < last - slack) {
+      std::ostringstream msg;
+      msg << "camera-IMU calibration: the IMU samples [" << input.imu.front().t_ns << ", " << input.imu.back().t_ns
+          << "] ns do not cover camera " << c << "'s frames [" << first << ", " << last
+          << "] ns (within the largest time offset, " << options.max_time_offset_s << " s)";
+      throw InvalidArgument(msg.str());
+    }
+    rotation_and_time_offset(input, options, c, starts.back());
+    out.initial_camera_from_imu = starts.back().camera_from_imu;
+    out.initial_time_offset_s = starts.back().time_offset_s;
+  }
+  Unknowns x = start_values(input, options, starts);
+  result.initialisation_time_s = seconds_since(start);
+
+  FitOptions solve;
+  solve.threads = options.threads;
+  solve.max_iterations = options.max_iterations;
+  solve.function_tolerance = options.function_tolerance;
+  solve.gradient_tolerance = options.gradient_tolerance;
+  solve.parameter_tolerance = options.parameter_tolerance;
+  ceres::Solver::Options solver = fitting::solver_options(solve);
+  std::unique_ptr<fitting::ProgressCallback> callback;
+  if (options.progress) {
+    callback = std::make_unique<fitting::ProgressCallback>(options.progress);
+    solver.callbacks.push_back(callback.get());
+  }
+
+  const Clock::time_point solve_start = Clock::now();
+  CalibrationProblem problem(input, options, x);
+  problem.posed_ = &starts;
+  for (result.solves = 1;; ++result.solves) {
+    problem.build(result.cameras);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem.problem(), &summary);
+    if (callback && callback->error) std::rethrow_exception(callback->error);
+    if (result.solves == 1) result.initial_cost = summary.initial_cost;
+    result.final_cost = summary.final_cost;
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    result.termination = summary.message;
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    if (result.solves >= kMaxCalibrationSolves || !problem.frames_left_their_segments()) break;
+    // Frames placed on a segment their time no longer lies in: place them again at the new τ_c.
+    for (std::size_t c = 0; c < x.tau0_s.size(); ++c) {
+      x.tau0_s[c] += x.delta_tau_s[c];
+      x.delta_tau_s[c] = 0.0;
+    }
+  }
+  result.solve_time_s = seconds_since(solve_start);
+
+  const Clock::time_point covariance_start = Clock::now();
+  if (options.compute_covariance) posterior_sigmas(problem.problem(), x, result.cameras);
+  result.covariance_time_s = seconds_since(covariance_start);
+
+  problem.statistics(result);
+  for (std::size_t c = 0; c < result.cameras.size(); ++c) {
+    result.cameras[c].camera_from_imu = SE3d::from_parameters_projected(x.camera_from_imu[c]);
+    result.cameras[c].time_offset_s = x.tau0_s[c] + x.delta_tau_s[c];
+  }
+  result.gyroscope_bias = x.gyroscope_bias;
+  result.accelerometer_bias = x.accelerometer_bias;
+  result.gravity = x.gravity;
+  result.imu_samples = 0;
+  for (const ImuSample& s : input.imu) result.imu_samples += x.grid.contains(s.t_ns) ? 1 : 0;
+  result.t_min_ns = x.grid.t_min_ns();
+  result.t_max_ns = x.grid.t_max_ns();
+  result.dt_ns = x.grid.dt_ns;
+  result.num_control_points = x.grid.num_control_points;
+  return result;
+}
+
+}  // namespace liespline

@@ -1,0 +1,206 @@
+// calibrate_camera_imu on a simulated stereo recording (tum_vi_like_rig, 0.5 px corners, the
+// ADIS16448's noise): T_c_i and τ_c per camera within 3σ of the posterior σ from the default
+// initialisation and from perturbed start values, the final cost against a solve started at the
+// truth, and the refusals (too few frames, a rotation about one axis, an IMU that ends early).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "liespline/optimisation/camera_imu_calibration.hpp"
+#include "liespline/simulation/calibration_simulator.hpp"
+
+namespace liespline {
+namespace {
+
+#ifdef LIESPLINE_SHORT_FITS
+constexpr double kDurationS = 5.0;  // sanitizer and Debug builds: a shorter recording, same checks
+#else
+constexpr double kDurationS = 10.0;
+#endif
+
+simulation::CalibrationSimulationOptions simulation_options() {
+  simulation::CalibrationSimulationOptions options;
+  options.motion.duration_s = kDurationS;
+  options.pixel_sigma_px = 0.5;
+  return options;
+}
+
+ImuNoise simulated_imu_noise(const simulation::CalibrationSimulationOptions& options) {
+  const auto& n = options.imu.noise;
+  return ImuNoise{n.gyroscope_noise_density, n.gyroscope_random_walk, n.accelerometer_noise_density,
+                  n.accelerometer_random_walk, options.imu.rate_hz, std::nullopt};
+}
+
+template <class Simulated>
+CameraImuCalibrationInput calibration_input(const Simulated& sim, const simulation::CalibrationSimulationOptions& o) {
+  CameraImuCalibrationInput input{sim.frames, o.target, {}, sim.imu.measurements, simulated_imu_noise(o)};
+  for (const auto& camera : sim.cameras) input.cameras.push_back({camera.intrinsics, std::nullopt, std::nullopt});
+  return input;
+}
+
+/// The simulated recording, made once for all tests.
+const auto& recording() {
+  static const auto options = simulation_options();
+  static const auto sim = simulation::simulate_calibration(options);
+  return sim;
+}
+const CameraImuCalibrationInput& default_input() {
+  static const CameraImuCalibrationInput input = calibration_input(recording(), simulation_options());
+  return input;
+}
+const CameraImuCalibrationResult& default_result() {
+  static const CameraImuCalibrationResult result = calibrate_camera_imu(default_input());
+  return result;
+}
+
+/// The error δ with T_est·Exp(δ) = T_true, in the tangent the posterior σ is given in.
+Eigen::Matrix<double, 6, 1> extrinsics_error(const CalibratedCamera& estimate, const SE3d& truth) {
+  return (estimate.camera_from_imu.inverse() * truth).log();
+}
+
+/// Every T_c_i component and τ_c within 3σ of the truth; prints the errors.
+void expect_within_three_sigma(const CameraImuCalibrationResult& result, const std::string& what) {
+  const auto& truth = recording().cameras;
+  ASSERT_EQ(result.cameras.size(), truth.size());
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    const CalibratedCamera& camera = result.cameras[c];
+    ASSERT_TRUE(camera.camera_from_imu_sigma.has_value()) << what << " camera " << c;
+    ASSERT_TRUE(camera.time_offset_sigma_s.has_value()) << what << " camera " << c;
+    const Eigen::Matrix<double, 6, 1> e = extrinsics_error(camera, truth[c].T_c_i);
+    const Eigen::Matrix<double, 6, 1>& sigma = *camera.camera_from_imu_sigma;
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_LE(std::abs(e[i]), 3.0 * sigma[i]) << what << " camera " << c << " T_c_i tangent component " << i;
+    }
+    const double tau_error = camera.time_offset_s - ns_to_seconds(truth[c].time_offset_ns);
+    EXPECT_LE(std::abs(tau_error), 3.0 * *camera.time_offset_sigma_s) << what << " camera " << c << " tau";
+    const double position_mm = 1e3 * (camera.camera_from_imu.translation() - truth[c].T_c_i.translation()).norm();
+    const double rotation_deg =
+        (camera.camera_from_imu.rotation().inverse() * truth[c].T_c_i.rotation()).log().norm() * 180.0 / std::numbers::pi;
+    std::cout << what << " camera " << c << ": |dp| = " << position_mm << " mm (sigma "
+              << 1e3 * sigma.head<3>().transpose() << " mm), |dR| = " << rotation_deg << " deg (sigma "
+              << sigma.tail<3>().transpose() * 180.0 / std::numbers::pi << " deg), dtau = " << 1e3 * tau_error
+              << " ms (sigma " << 1e3 * *camera.time_offset_sigma_s << " ms); reprojection RMS "
+              << camera.reprojection_rms_px << " px over " << camera.corners << " corners, " << camera.outliers
+              << " outliers\n";
+  }
+  std::cout << what << ": " << result.iterations << " iterations, " << result.solves << " solves, cost "
+            << result.initial_cost << " -> " << result.final_cost << ", gyro/accel normalised RMS "
+            << result.gyroscope_normalised_rms << " / " << result.accelerometer_normalised_rms << ", times init "
+            << result.initialisation_time_s << " s, solve " << result.solve_time_s << " s, covariance "
+            << result.covariance_time_s << " s (" << result.termination << ")\n";
+}
+
+TEST(CameraImuCalibration, RecoversTheStereoRigFromTheDefaultInitialisation) {
+  const CameraImuCalibrationResult& result = default_result();
+  EXPECT_TRUE(result.converged) << result.termination;
+  expect_within_three_sigma(result, "default start");
+  for (const CalibratedCamera& camera : result.cameras) {
+    EXPECT_EQ(camera.frames_rejected, 0u);
+    EXPECT_GT(camera.frames_used, 50u);
+    // 0.5 px noise per axis: the RMS of the error components is about 0.5 px.
+    EXPECT_NEAR(camera.reprojection_rms_px, 0.5, 0.05);
+  }
+  EXPECT_NEAR(result.gravity.norm(), 9.81, 1e-9);
+  EXPECT_LT((result.gravity - recording().gravity).norm(), 0.05);
+  EXPECT_LT((result.gyroscope_bias - recording().imu.biases.front().gyroscope).norm(), 5e-3);
+}
+
+TEST(CameraImuCalibration, PerturbedStartValuesGiveTheSameResult) {
+  CameraImuCalibrationInput input = default_input();
+  const auto& truth = recording().cameras;
+  Eigen::Matrix<double, 6, 1> delta;
+  delta << Eigen::Vector3d(0.01, 0.0, 0.0), Eigen::Vector3d(0.0, 1.0, 0.0) * std::numbers::pi / 180.0;
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    input.cameras[c].initial_camera_from_imu = truth[c].T_c_i * SE3d::exp(delta);
+    input.cameras[c].initial_time_offset_s = ns_to_seconds(truth[c].time_offset_ns) + 0.002;
+  }
+  const CameraImuCalibrationResult result = calibrate_camera_imu(input);
+  expect_within_three_sigma(result, "perturbed start");
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    const auto& a = result.cameras[c];
+    const auto& b = default_result().cameras[c];
+    EXPECT_LT((a.camera_from_imu.inverse() * b.camera_from_imu).log().norm(), 1e-4) << "camera " << c;
+    EXPECT_NEAR(a.time_offset_s, b.time_offset_s, 1e-5) << "camera " << c;
+  }
+  EXPECT_NEAR(result.final_cost, default_result().final_cost, 1e-6 * default_result().final_cost);
+}
+
+// The truth is only approximately a point of the model (the spline cannot follow the simulated
+// motion exactly), so the reference is a solve started at the true T_c_i and τ_c.
+TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {
+  CameraImuCalibrationInput input = default_input();
+  const auto& truth = recording().cameras;
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    input.cameras[c].initial_camera_from_imu = truth[c].T_c_i;
+    input.cameras[c].initial_time_offset_s = ns_to_seconds(truth[c].time_offset_ns);
+  }
+  CameraImuCalibrationOptions options;
+  options.compute_covariance = false;
+  const CameraImuCalibrationResult at_truth = calibrate_camera_imu(input, options);
+  std::cout << "final cost " << default_result().final_cost << ", from the truth " << at_truth.final_cost << "\n";
+  EXPECT_LE(default_result().final_cost, at_truth.final_cost * (1.0 + 1e-6));
+}
+
+/// Runs the calibration and returns the InvalidArgument's message ("" if none was thrown).
+std::string refusal(const CameraImuCalibrationInput& input) {
+  try {
+    CameraImuCalibrationOptions options;
+    options.compute_covariance = false;
+    options.max_iterations = 1;
+    calibrate_camera_imu(input, options);
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CameraImuCalibration, RefusesACameraWithTooFewFrames) {
+  CameraImuCalibrationInput input = default_input();
+  std::vector<io::CornerFrame> kept;
+  int camera1 = 0;
+  for (const io::CornerFrame& frame : input.frames) {
+    if (frame.camera != 1 || camera1++ < 5) kept.push_back(frame);
+  }
+  input.frames = kept;
+  const std::string message = refusal(input);
+  EXPECT_NE(message.find("camera 1 has 5 usable frames"), std::string::npos) << message;
+  EXPECT_NE(message.find("at least 10"), std::string::npos) << message;
+}
+
+TEST(CameraImuCalibration, RefusesAnImuThatDoesNotCoverTheFrames) {
+  CameraImuCalibrationInput input = default_input();
+  input.imu.resize(input.imu.size() / 2);
+  const std::string message = refusal(input);
+  EXPECT_NE(message.find("do not cover camera 0"), std::string::npos) << message;
+}
+
+// A rig turning about its optical axis only, above the board: R_c_i is not determined about the
+// other two axes.
+TEST(CameraImuCalibration, RefusesARotationAboutOneAxis) {
+  auto options = simulation_options();
+  const TimeNs t0 = options.motion.t0_ns, dt = 20'000'000;
+  const int points = static_cast<int>(6.0 / 0.02) + 3;
+  std::vector<SO3d> rotations;
+  std::vector<Eigen::Vector3d> positions;
+  const SO3d facing_down = SO3d::exp(Eigen::Vector3d(std::numbers::pi, 0.0, 0.0));
+  for (int m = 0; m < points; ++m) {
+    const double t = 0.02 * m;
+    rotations.push_back(facing_down * SO3d::exp(Eigen::Vector3d(0.0, 0.0, 0.6 * std::sin(2.0 * std::numbers::pi * 0.4 * t))));
+    positions.push_back(options.target.centre() +
+                        Eigen::Vector3d(0.1 * std::sin(2.0 * std::numbers::pi * 0.3 * t), 0.05 * std::cos(t), 0.9));
+  }
+  const SplitSpline<4> trajectory(t0, dt, rotations, positions);
+  const auto sim = simulation::simulate_calibration(options, trajectory);
+  CameraImuCalibrationInput input = calibration_input(sim, options);
+  for (auto& camera : input.cameras) camera.initial_time_offset_s = 0.003;  // reach the rotation step
+  const std::string message = refusal(input);
+  EXPECT_NE(message.find("too little rotation"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace liespline
