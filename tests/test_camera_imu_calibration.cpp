@@ -86,7 +86,11 @@ void expect_within_three_sigma(const CameraImuCalibrationResult& result, const s
               << sigma.tail<3>().transpose() * 180.0 / std::numbers::pi << " deg), dtau = " << 1e3 * tau_error
               << " ms (sigma " << 1e3 * *camera.time_offset_sigma_s << " ms); reprojection RMS "
               << camera.reprojection_rms_px << " px over " << camera.corners << " corners, " << camera.outliers
-              << " outliers\n";
+              << " outliers; start: dtau " << 1e3 * (camera.initial_time_offset_s - ns_to_seconds(truth[c].time_offset_ns))
+              << " ms, dR "
+              << (camera.initial_camera_from_imu.rotation().inverse() * truth[c].T_c_i.rotation()).log().norm() * 180.0 /
+                     std::numbers::pi
+              << " deg\n";
   }
   std::cout << what << ": " << result.iterations << " iterations, " << result.solves << " solves, cost "
             << result.initial_cost << " -> " << result.final_cost << ", gyro/accel normalised RMS "
