@@ -150,6 +150,28 @@ TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {
   EXPECT_LE(default_result().final_cost, at_truth.final_cost * (1.0 + 1e-6));
 }
 
+// The joint SE(3) spline: the same rig within 3σ (the split model's posterior σ; the two models
+// differ only in how the spline interpolates between knots).
+TEST(CameraImuCalibration, TheSE3ModelRecoversTheRigToo) {
+  CameraImuCalibrationOptions options;
+  options.model = TrajectoryModel::kSE3;
+  options.compute_covariance = false;
+  const CameraImuCalibrationResult result = calibrate_camera_imu(default_input(), options);
+  EXPECT_TRUE(result.converged) << result.termination;
+  const auto& truth = recording().cameras;
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    const Eigen::Matrix<double, 6, 1> e = extrinsics_error(result.cameras[c], truth[c].T_c_i);
+    const Eigen::Matrix<double, 6, 1>& sigma = *default_result().cameras[c].camera_from_imu_sigma;
+    for (int i = 0; i < 6; ++i) EXPECT_LE(std::abs(e[i]), 3.0 * sigma[i]) << "camera " << c << " component " << i;
+    const double tau_error = result.cameras[c].time_offset_s - ns_to_seconds(truth[c].time_offset_ns);
+    EXPECT_LE(std::abs(tau_error), 3.0 * *default_result().cameras[c].time_offset_sigma_s) << "camera " << c;
+    std::cout << "SE(3) model camera " << c << ": |dp| = "
+              << 1e3 * (result.cameras[c].camera_from_imu.translation() - truth[c].T_c_i.translation()).norm()
+              << " mm, dtau = " << 1e3 * tau_error << " ms, reprojection RMS " << result.cameras[c].reprojection_rms_px
+              << " px; " << result.iterations << " iterations, solve " << result.solve_time_s << " s\n";
+  }
+}
+
 /// Runs the calibration and returns the InvalidArgument's message ("" if none was thrown).
 std::string refusal(const CameraImuCalibrationInput& input) {
   try {

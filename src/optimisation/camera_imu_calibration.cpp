@@ -32,8 +32,9 @@ namespace liespline {
 namespace {
 
 constexpr int K = kCalibrationOrder;
-using Model = SplitPoseModel<K>;
+template <class Model>
 using Gyroscope = GyroscopeResidual<Model, ResidualOptions{.bias_order = 1}>;
+template <class Model>
 using Accelerometer = AccelerometerResidual<Model, ResidualOptions{.bias_order = 1, .estimate_gravity = true}>;
 
 using Clock = std::chrono::steady_clock;
@@ -55,9 +56,9 @@ struct CameraStart {
 };
 
 void check_input(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options) {
-  if (options.model != TrajectoryModel::kSplit || options.order != kCalibrationOrder) {
-    throw InvalidArgument("camera-IMU calibration: only the split model at order " + std::to_string(kCalibrationOrder) +
-                          " is compiled (model and order as given are not)");
+  if (options.model == TrajectoryModel::kSO3 || options.order != kCalibrationOrder) {
+    throw InvalidArgument("camera-IMU calibration: only the split and SE(3) models at order " +
+                          std::to_string(kCalibrationOrder) + " are compiled (model and order as given are not)");
   }
   if (input.cameras.empty()) throw InvalidArgument("camera-IMU calibration: no cameras given");
   if (!(options.knot_spacing_ns > 0) || !(options.pixel_sigma_px > 0.0) || !std::isfinite(options.pixel_sigma_px) ||
@@ -206,6 +207,8 @@ SE3d interpolated_pose(const std::vector<std::pair<TimeNs, SE3d>>& poses, TimeNs
 /// The unknowns: the spline's control points and the calibration blocks.
 struct Unknowns {
   KnotGrid grid;
+  bool se3 = false;                         // the joint SE(3) model: `poses`; the split model: the other two
+  std::vector<Eigen::Matrix<double, 7, 1>> poses;  // SE3 control points [q, t]
   std::vector<Eigen::Vector4d> rotations;  // SO3 control points [q]
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Matrix<double, 7, 1>> camera_from_imu;  // per camera [q, t]
@@ -215,13 +218,17 @@ struct Unknowns {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
 
   void append_trajectory(std::size_t first, bool rotation, bool position, std::vector<double*>& blocks) {
+    if (se3) {  // one block per control point, whatever the residual reads
+      for (int j = 0; j < K; ++j) blocks.push_back(poses[first + j].data());
+      return;
+    }
     for (int j = 0; rotation && j < K; ++j) blocks.push_back(rotations[first + j].data());
     for (int j = 0; position && j < K; ++j) blocks.push_back(positions[first + j].data());
   }
 };
 
 /// The corner residuals of one camera frame, with the blocks they read.
-template <class Camera>
+template <class Model, class Camera>
 struct FrameBlock {
   int camera;
   std::vector<CornerResidual<Model, Camera>> corners;
@@ -229,6 +236,7 @@ struct FrameBlock {
 };
 
 /// The residuals of the problem, as built for the current τ0 (rebuilt when frames change segment).
+template <class Model>
 class CalibrationProblem {
  public:
   CalibrationProblem(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
@@ -248,6 +256,9 @@ class CalibrationProblem {
     }
     for (auto& R : x_.rotations) {
       if (problem_->HasParameterBlock(R.data())) problem_->SetManifold(R.data(), &so3_manifold_);
+    }
+    for (auto& X : x_.poses) {
+      if (problem_->HasParameterBlock(X.data())) problem_->SetManifold(X.data(), &se3_manifold_);
     }
     problem_->SetManifold(x_.gravity.data(), &sphere_manifold_);
     for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
@@ -308,8 +319,8 @@ class CalibrationProblem {
 
   void add_imu() {
     const ImuWeights W = imu_weights(input_.imu_noise);
-    std::map<std::size_t, std::vector<Gyroscope>> gyroscope;
-    std::map<std::size_t, std::vector<Accelerometer>> accelerometer;
+    std::map<std::size_t, std::vector<Gyroscope<Model>>> gyroscope;
+    std::map<std::size_t, std::vector<Accelerometer<Model>>> accelerometer;
     const ImuCalibration calibration{.gravity = x_.gravity};
     for (const ImuSample& s : input_.imu) {
       if (!x_.grid.contains(s.t_ns)) continue;
@@ -323,7 +334,7 @@ class CalibrationProblem {
       std::vector<double*> blocks;
       x_.append_trajectory(index, true, false, blocks);
       blocks.push_back(x_.gyroscope_bias.data());
-      problem_->AddResidualBlock(new SegmentBatchCostFunction<Gyroscope>(samples), nullptr, blocks);
+      problem_->AddResidualBlock(new SegmentBatchCostFunction<Gyroscope<Model>>(samples), nullptr, blocks);
       gyroscope_.emplace_back(std::move(samples), std::move(blocks));
     }
     for (auto& [index, samples] : accelerometer) {
@@ -331,15 +342,15 @@ class CalibrationProblem {
       x_.append_trajectory(index, true, true, blocks);
       blocks.push_back(x_.accelerometer_bias.data());
       blocks.push_back(x_.gravity.data());
-      problem_->AddResidualBlock(new SegmentBatchCostFunction<Accelerometer>(samples), nullptr, blocks);
+      problem_->AddResidualBlock(new SegmentBatchCostFunction<Accelerometer<Model>>(samples), nullptr, blocks);
       accelerometer_.emplace_back(std::move(samples), std::move(blocks));
     }
   }
 
   template <class Camera>
   void add_camera(int c, CalibratedCamera& out) {
-    auto& frames = std::get<std::vector<FrameBlock<Camera>>>(frames_);
-    std::erase_if(frames, [c](const FrameBlock<Camera>& f) { return f.camera == c; });
+    auto& frames = std::get<std::vector<FrameBlock<Model, Camera>>>(frames_);
+    std::erase_if(frames, [c](const FrameBlock<Model, Camera>& f) { return f.camera == c; });
     CameraCalibration<Camera> fixed;
     fixed.camera_from_imu = SE3d::from_parameters(x_.camera_from_imu[c]);
     fixed.intrinsics = input_.cameras[c].intrinsics.template fixed_size_parameters<Camera>();
@@ -351,7 +362,7 @@ class CalibrationProblem {
         ++out.frames_outside;
         continue;
       }
-      FrameBlock<Camera> f{c, {}, {}};
+      FrameBlock<Model, Camera> f{c, {}, {}};
       const SegmentLocation at = locate(x_.grid, t);
       for (const io::CornerPixel& corner : posed.frame->corners) {
         f.corners.emplace_back(at, input_.target.corner_position(corner.corner_id), corner.pixel, W, fixed);
@@ -374,7 +385,7 @@ class CalibrationProblem {
   }
 
   template <class... Cameras>
-  using FrameLists = std::tuple<std::vector<FrameBlock<Cameras>>...>;
+  using FrameLists = std::tuple<std::vector<FrameBlock<Model, Cameras>>...>;
   template <class List>
   struct FrameListsOf;
   template <class... Cameras>
@@ -395,8 +406,8 @@ class CalibrationProblem {
   ceres::SphereManifold<3> sphere_manifold_;
   std::unique_ptr<ceres::Problem> problem_;
   typename FrameListsOf<CameraModelTypes>::type frames_;
-  std::vector<std::pair<std::vector<Gyroscope>, std::vector<double*>>> gyroscope_;
-  std::vector<std::pair<std::vector<Accelerometer>, std::vector<double*>>> accelerometer_;
+  std::vector<std::pair<std::vector<Gyroscope<Model>>, std::vector<double*>>> gyroscope_;
+  std::vector<std::pair<std::vector<Accelerometer<Model>>, std::vector<double*>>> accelerometer_;
 };
 
 /// Step 3: the knot grid over the frames' IMU times and the start values of the unknowns.
@@ -413,7 +424,7 @@ Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCal
   const TimeNs margin = seconds_to_ns(options.max_time_offset_s);
   first = std::max(first - margin, input.imu.front().t_ns);
   last = std::min(last + margin, input.imu.back().t_ns);
-  Unknowns x{KnotGrid::covering(first, last, options.knot_spacing_ns, K)};
+  Unknowns x{KnotGrid::covering(first, last, options.knot_spacing_ns, K), options.model == TrajectoryModel::kSE3};
   // The IMU poses of the first camera's frames, T_w_i = T_w_c·T_c_i at t + τ_c.
   std::vector<std::pair<TimeNs, SE3d>> poses;
   const TimeNs tau0 = seconds_to_ns(starts.front().time_offset_s);
@@ -424,8 +435,12 @@ Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCal
   for (std::size_t m = 0; m < x.grid.num_control_points; ++m) {
     const double offset = (static_cast<double>(m) - 0.5 * (K - 2)) * static_cast<double>(x.grid.dt_ns);
     const SE3d X = interpolated_pose(poses, x.grid.t0_ns + static_cast<TimeNs>(std::llround(offset)));
-    x.rotations.push_back(X.rotation().parameters());
-    x.positions.push_back(X.translation());
+    if (x.se3) {
+      x.poses.push_back(X.parameters());
+    } else {
+      x.rotations.push_back(X.rotation().parameters());
+      x.positions.push_back(X.translation());
+    }
   }
   // The mean specific force in the world is −g plus the mean acceleration, which is small over a
   // recording that starts and ends at low speed.
@@ -472,6 +487,52 @@ void posterior_sigmas(ceres::Problem& problem, Unknowns& x, std::vector<Calibrat
   }
 }
 
+/// Step 4 and 5 on the trajectory model: the solves, the posterior σ and the residual statistics.
+template <class Model>
+void solve_calibration(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+                       const std::vector<CameraStart>& starts, Unknowns& x, CameraImuCalibrationResult& result) {
+  FitOptions solve;
+  solve.threads = options.threads;
+  solve.max_iterations = options.max_iterations;
+  solve.function_tolerance = options.function_tolerance;
+  solve.gradient_tolerance = options.gradient_tolerance;
+  solve.parameter_tolerance = options.parameter_tolerance;
+  ceres::Solver::Options solver = fitting::solver_options(solve);
+  std::unique_ptr<fitting::ProgressCallback> callback;
+  if (options.progress) {
+    callback = std::make_unique<fitting::ProgressCallback>(options.progress);
+    solver.callbacks.push_back(callback.get());
+  }
+
+  const Clock::time_point solve_start = Clock::now();
+  CalibrationProblem<Model> problem(input, options, x);
+  problem.posed_ = &starts;
+  for (result.solves = 1;; ++result.solves) {
+    problem.build(result.cameras);
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver, &problem.problem(), &summary);
+    if (callback && callback->error) std::rethrow_exception(callback->error);
+    if (result.solves == 1) result.initial_cost = summary.initial_cost;
+    result.final_cost = summary.final_cost;
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    result.termination = summary.message;
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    if (result.solves >= kMaxCalibrationSolves || !problem.frames_left_their_segments()) break;
+    // Frames placed on a segment their time no longer lies in: place them again at the new τ_c.
+    for (std::size_t c = 0; c < x.tau0_s.size(); ++c) {
+      x.tau0_s[c] += x.delta_tau_s[c];
+      x.delta_tau_s[c] = 0.0;
+    }
+  }
+  result.solve_time_s = seconds_since(solve_start);
+
+  const Clock::time_point covariance_start = Clock::now();
+  if (options.compute_covariance) posterior_sigmas(problem.problem(), x, result.cameras);
+  result.covariance_time_s = seconds_since(covariance_start);
+
+  problem.statistics(result);
+}
+
 }  // namespace
 
 CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
@@ -509,46 +570,8 @@ CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput&
   Unknowns x = start_values(input, options, starts);
   result.initialisation_time_s = seconds_since(start);
 
-  FitOptions solve;
-  solve.threads = options.threads;
-  solve.max_iterations = options.max_iterations;
-  solve.function_tolerance = options.function_tolerance;
-  solve.gradient_tolerance = options.gradient_tolerance;
-  solve.parameter_tolerance = options.parameter_tolerance;
-  ceres::Solver::Options solver = fitting::solver_options(solve);
-  std::unique_ptr<fitting::ProgressCallback> callback;
-  if (options.progress) {
-    callback = std::make_unique<fitting::ProgressCallback>(options.progress);
-    solver.callbacks.push_back(callback.get());
-  }
-
-  const Clock::time_point solve_start = Clock::now();
-  CalibrationProblem problem(input, options, x);
-  problem.posed_ = &starts;
-  for (result.solves = 1;; ++result.solves) {
-    problem.build(result.cameras);
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver, &problem.problem(), &summary);
-    if (callback && callback->error) std::rethrow_exception(callback->error);
-    if (result.solves == 1) result.initial_cost = summary.initial_cost;
-    result.final_cost = summary.final_cost;
-    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    result.termination = summary.message;
-    result.converged = summary.termination_type == ceres::CONVERGENCE;
-    if (result.solves >= kMaxCalibrationSolves || !problem.frames_left_their_segments()) break;
-    // Frames placed on a segment their time no longer lies in: place them again at the new τ_c.
-    for (std::size_t c = 0; c < x.tau0_s.size(); ++c) {
-      x.tau0_s[c] += x.delta_tau_s[c];
-      x.delta_tau_s[c] = 0.0;
-    }
-  }
-  result.solve_time_s = seconds_since(solve_start);
-
-  const Clock::time_point covariance_start = Clock::now();
-  if (options.compute_covariance) posterior_sigmas(problem.problem(), x, result.cameras);
-  result.covariance_time_s = seconds_since(covariance_start);
-
-  problem.statistics(result);
+  if (x.se3) solve_calibration<SE3PoseModel<K>>(input, options, starts, x, result);
+  else solve_calibration<SplitPoseModel<K>>(input, options, starts, x, result);
   for (std::size_t c = 0; c < result.cameras.size(); ++c) {
     result.cameras[c].camera_from_imu = SE3d::from_parameters_projected(x.camera_from_imu[c]);
     result.cameras[c].time_offset_s = x.tau0_s[c] + x.delta_tau_s[c];

@@ -25,8 +25,9 @@
 //     interval); re-solved (at most kMaxCalibrationSolves times) while τ_c moves frames across knots;
 //  5. T_c_i and τ_c with their posterior σ from ceres::Covariance (SPARSE_QR).
 //
-// Compiled for the split R³ × SO(3) trajectory at order 5 (the paper's Table 3: K = 5,
-// Δt = 10 ms); other models and orders are refused with InvalidArgument. This header is Ceres-free.
+// Compiled for the split R³ × SO(3) and the joint SE(3) trajectory at order 5 only (the paper's
+// Table 3: K = 5, Δt = 10 ms), one instantiation each, to keep the unit's compile time down; other
+// orders and the SO(3) model are refused with InvalidArgument. This header is Ceres-free.
 
 #include <cstddef>
 #include <functional>
@@ -71,7 +72,7 @@ struct CameraImuCalibrationInput {
 };
 
 struct CameraImuCalibrationOptions {
-  TrajectoryModel model = TrajectoryModel::kSplit;  ///< only kSplit is compiled
+  TrajectoryModel model = TrajectoryModel::kSplit;  ///< kSplit or kSE3 (kSO3 has no position)
   int order = kCalibrationOrder;                    ///< only kCalibrationOrder is compiled
   TimeNs knot_spacing_ns = 10'000'000;              ///< Δt, the paper's 10 ms
   /// σ of a corner per pixel axis. 1 px: a corner detector on real images is good to a few tenths
