@@ -20,6 +20,7 @@
 #include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
 #include "liespline/calibration/time_offset_correlation.hpp"
+#include "liespline/optimisation/initialisation.hpp"
 #include "liespline/optimisation/lie_group_manifold.hpp"
 #include "liespline/optimisation/residuals/corner_residual.hpp"
 #include "liespline/optimisation/residuals/imu_residuals.hpp"
@@ -191,19 +192,6 @@ void rotation_and_time_offset(const CameraImuCalibrationInput& input, const Came
       SE3d(rotation.camera_from_imu, Eigen::Vector3d::Zero()));
 }
 
-/// T_w_i at time t (IMU clock) between the IMU poses of a camera's frames: geodesic between the
-/// neighbours, clamped at the ends.
-SE3d interpolated_pose(const std::vector<std::pair<TimeNs, SE3d>>& poses, TimeNs t) {
-  if (t <= poses.front().first) return poses.front().second;
-  if (t >= poses.back().first) return poses.back().second;
-  const auto next = std::lower_bound(poses.begin(), poses.end(), t, [](const auto& p, TimeNs s) { return p.first < s; });
-  const auto& [t1, X1] = *next;
-  const auto& [t0, X0] = *(next - 1);
-  const double a = static_cast<double>(t - t0) / static_cast<double>(t1 - t0);
-  const SO3d R = X0.rotation() * SO3d::exp(a * (X0.rotation().inverse() * X1.rotation()).log());
-  return SE3d(R, (1.0 - a) * X0.translation() + a * X1.translation());
-}
-
 /// The unknowns: the spline's control points and the calibration blocks.
 struct Unknowns {
   KnotGrid grid;
@@ -240,8 +228,8 @@ template <class Model>
 class CalibrationProblem {
  public:
   CalibrationProblem(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
-                     Unknowns& x)
-      : input_(input), options_(options), x_(x), huber_(options.huber_scale) {}
+                     const std::vector<CameraStart>& starts, Unknowns& x)
+      : input_(input), options_(options), starts_(starts), x_(x), huber_(options.huber_scale) {}
 
   /// Builds the problem; per camera the frames used, dropped and the corners.
   void build(std::vector<CalibratedCamera>& cameras) {
@@ -356,7 +344,7 @@ class CalibrationProblem {
     fixed.intrinsics = input_.cameras[c].intrinsics.template fixed_size_parameters<Camera>();
     const auto W = sqrt_information_from_sigma<2>(options_.pixel_sigma_px);
     const TimeNs tau0_ns = seconds_to_ns(x_.tau0_s[c]);
-    for (const PosedFrame& posed : (*posed_)[c].frames) {
+    for (const PosedFrame& posed : starts_[c].frames) {
       const TimeNs t = posed.frame->t_ns + tau0_ns;
       if (!x_.grid.contains(t)) {
         ++out.frames_outside;
@@ -393,12 +381,10 @@ class CalibrationProblem {
     using type = FrameLists<Cameras...>;
   };
 
- public:
-  const std::vector<CameraStart>* posed_ = nullptr;
-
  private:
   const CameraImuCalibrationInput& input_;
   const CameraImuCalibrationOptions& options_;
+  const std::vector<CameraStart>& starts_;  // the posed frames per camera
   Unknowns& x_;
   ceres::HuberLoss huber_;
   LieGroupManifold<SO3d> so3_manifold_;
@@ -425,29 +411,28 @@ Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCal
   first = std::max(first - margin, input.imu.front().t_ns);
   last = std::min(last + margin, input.imu.back().t_ns);
   Unknowns x{KnotGrid::covering(first, last, options.knot_spacing_ns, K), options.model == TrajectoryModel::kSE3};
-  // The IMU poses of the first camera's frames, T_w_i = T_w_c·T_c_i at t + τ_c.
-  std::vector<std::pair<TimeNs, SE3d>> poses;
+  // The IMU poses of the first camera's frames, T_w_i = T_w_c·T_c_i at t + τ_c, interpolated at
+  // the control points (as the fitter starts).
+  std::vector<PoseSample> poses;
   const TimeNs tau0 = seconds_to_ns(starts.front().time_offset_s);
   for (const PosedFrame& f : starts.front().frames) {
-    poses.emplace_back(f.frame->t_ns + tau0, f.world_from_camera * starts.front().camera_from_imu);
+    const SE3d X = f.world_from_camera * starts.front().camera_from_imu;
+    poses.push_back({f.frame->t_ns + tau0, X.rotation(), X.translation()});
   }
-  // A control point of a uniform spline of order K weighs most at t0 + (m − (K − 2)/2)·Δt.
-  for (std::size_t m = 0; m < x.grid.num_control_points; ++m) {
-    const double offset = (static_cast<double>(m) - 0.5 * (K - 2)) * static_cast<double>(x.grid.dt_ns);
-    const SE3d X = interpolated_pose(poses, x.grid.t0_ns + static_cast<TimeNs>(std::llround(offset)));
+  for (const PoseSample& p : initial_control_points(x.grid, poses)) {
     if (x.se3) {
-      x.poses.push_back(X.parameters());
+      x.poses.push_back(SE3d(p.rotation, p.position).parameters());
     } else {
-      x.rotations.push_back(X.rotation().parameters());
-      x.positions.push_back(X.translation());
+      x.rotations.push_back(p.rotation.parameters());
+      x.positions.push_back(p.position);
     }
   }
   // The mean specific force in the world is −g plus the mean acceleration, which is small over a
   // recording that starts and ends at low speed.
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   for (const ImuSample& s : input.imu) {
-    if (s.t_ns >= poses.front().first && s.t_ns <= poses.back().first)
-      up += interpolated_pose(poses, s.t_ns).rotation().act(s.accel);
+    if (s.t_ns >= poses.front().t_ns && s.t_ns <= poses.back().t_ns)
+      up += interpolate_pose(poses, static_cast<double>(s.t_ns)).rotation.act(s.accel);
   }
   x.gravity = -up.normalized() * input.gravity_magnitude;
   x.gyroscope_bias = starts.front().gyroscope_bias;
@@ -505,8 +490,7 @@ void solve_calibration(const CameraImuCalibrationInput& input, const CameraImuCa
   }
 
   const Clock::time_point solve_start = Clock::now();
-  CalibrationProblem<Model> problem(input, options, x);
-  problem.posed_ = &starts;
+  CalibrationProblem<Model> problem(input, options, starts, x);
   for (result.solves = 1;; ++result.solves) {
     problem.build(result.cameras);
     ceres::Solver::Summary summary;
