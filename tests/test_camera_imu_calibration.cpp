@@ -17,11 +17,22 @@
 namespace liespline {
 namespace {
 
+// Sanitizer and Debug builds (LIESPLINE_SHORT_FITS): a 3.5 s recording with every fourth corner
+// of each frame (36 of the 144, three columns of every row), and only the first solve's checks and
+// the refusals. Each ctest case runs in its own process, so every case that solves pays the
+// default solve again: 5 s with all corners took 1231 s for one case under AddressSanitizer
+// (5.4 s in Release), near ctest's 1500 s per-test limit, and the cases that solve twice exceeded
+// it. The Release suite runs everything on the 10 s recording.
 #ifdef LIESPLINE_SHORT_FITS
-constexpr double kDurationS = 5.0;  // sanitizer and Debug builds: a shorter recording, same checks
+constexpr bool kShort = true;
+constexpr double kDurationS = 3.5;
+constexpr int kCornerStride = 4;
 #else
+constexpr bool kShort = false;
 constexpr double kDurationS = 10.0;
+constexpr int kCornerStride = 1;
 #endif
+constexpr const char* kReleaseOnly = "a second full solve: in the Release suite only (LIESPLINE_SHORT_FITS)";
 
 simulation::CalibrationSimulationOptions simulation_options() {
   simulation::CalibrationSimulationOptions options;
@@ -39,6 +50,9 @@ ImuNoise simulated_imu_noise(const simulation::CalibrationSimulationOptions& opt
 template <class Simulated>
 CameraImuCalibrationInput calibration_input(const Simulated& sim, const simulation::CalibrationSimulationOptions& o) {
   CameraImuCalibrationInput input{sim.frames, o.target, {}, sim.imu.measurements, simulated_imu_noise(o)};
+  for (io::CornerFrame& frame : input.frames) {
+    std::erase_if(frame.corners, [](const io::CornerPixel& c) { return c.corner_id % kCornerStride != 0; });
+  }
   for (const auto& camera : sim.cameras) input.cameras.push_back({camera.intrinsics, std::nullopt, std::nullopt});
   return input;
 }
@@ -115,6 +129,7 @@ TEST(CameraImuCalibration, RecoversTheStereoRigFromTheDefaultInitialisation) {
 }
 
 TEST(CameraImuCalibration, PerturbedStartValuesGiveTheSameResult) {
+  if (kShort) GTEST_SKIP() << kReleaseOnly;
   CameraImuCalibrationInput input = default_input();
   const auto& truth = recording().cameras;
   Eigen::Matrix<double, 6, 1> delta;
@@ -137,6 +152,7 @@ TEST(CameraImuCalibration, PerturbedStartValuesGiveTheSameResult) {
 // The truth is only approximately a point of the model (the spline cannot follow the simulated
 // motion exactly), so the reference is a solve started at the true T_c_i and τ_c.
 TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {
+  if (kShort) GTEST_SKIP() << kReleaseOnly;
   CameraImuCalibrationInput input = default_input();
   const auto& truth = recording().cameras;
   for (std::size_t c = 0; c < truth.size(); ++c) {
@@ -153,6 +169,7 @@ TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {
 // The joint SE(3) spline: the same rig within 3σ (the split model's posterior σ; the two models
 // differ only in how the spline interpolates between knots).
 TEST(CameraImuCalibration, TheSE3ModelRecoversTheRigToo) {
+  if (kShort) GTEST_SKIP() << kReleaseOnly;
   CameraImuCalibrationOptions options;
   options.model = TrajectoryModel::kSE3;
   options.compute_covariance = false;
