@@ -546,6 +546,28 @@ TEST(ImuNoise, WriterReaderRoundTripIsExact) {
   EXPECT_THROW(io::write_imu_noise(out, skewed), InvalidArgument);
 }
 
+// Kalibr's imu.yaml layout (update_rate, no T_BS) reads back bit for bit; it refuses what the
+// reader would reject.
+TEST(ImuNoise, KalibrLayoutRoundTripsExactly) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> positive(1e-7, 1e3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const io::ImuNoise noise{positive(rng), positive(rng), positive(rng), positive(rng), positive(rng), std::nullopt};
+    std::ostringstream out;
+    io::write_kalibr_imu_noise(out, noise);
+    EXPECT_NE(out.str().find("update_rate: "), std::string::npos);
+    const io::ImuNoise read = imu_noise(out.str());
+    EXPECT_EQ(read.gyroscope_noise_density, noise.gyroscope_noise_density);
+    EXPECT_EQ(read.gyroscope_random_walk, noise.gyroscope_random_walk);
+    EXPECT_EQ(read.accelerometer_noise_density, noise.accelerometer_noise_density);
+    EXPECT_EQ(read.accelerometer_random_walk, noise.accelerometer_random_walk);
+    EXPECT_EQ(read.rate_hz, noise.rate_hz);
+    EXPECT_FALSE(read.T_BS.has_value());
+  }
+  std::ostringstream out;
+  EXPECT_THROW(io::write_kalibr_imu_noise(out, io::ImuNoise{}), InvalidArgument);  // zero densities
+}
+
 TEST(ImuNoise, KalibrStyleWithoutTransformAndWithTagAndDocumentMarkers) {
   const io::ImuNoise kalibr = imu_noise(
       "---\nrostopic: /imu0\nupdate_rate: 200.0\naccelerometer_noise_density: 0.01\n"

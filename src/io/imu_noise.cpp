@@ -3,6 +3,8 @@
 
 #include "liespline/io/imu_noise.hpp"
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -86,20 +88,54 @@ ImuNoise read_imu_noise(const std::filesystem::path& path) {
   return read_imu_noise(in, path.string());
 }
 
-void write_imu_noise(std::ostream& out, const ImuNoise& noise) {
-  const std::pair<const char*, double> values[] = {
+namespace {
+
+// The values both layouts write, with their EuRoC keys; InvalidArgument for one read_imu_noise
+// would reject.
+std::array<std::pair<const char*, double>, 5> checked_values(const ImuNoise& noise) {
+  const std::array<std::pair<const char*, double>, 5> values = {{
       {"rate_hz", noise.rate_hz},
       {"gyroscope_noise_density", noise.gyroscope_noise_density},
       {"gyroscope_random_walk", noise.gyroscope_random_walk},
       {"accelerometer_noise_density", noise.accelerometer_noise_density},
       {"accelerometer_random_walk", noise.accelerometer_random_walk},
-  };
+  }};
   for (const auto& [key, value] : values) {
     if (!(std::isfinite(value) && value > 0.0)) {
       throw InvalidArgument(std::string("IMU noise ") + key + " = " + format_double(value) +
                             " cannot be written; it must be a finite number > 0");
     }
   }
+  return values;
+}
+
+// The shortest text that reads back to x.
+std::string shortest(double x) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace
+
+void write_kalibr_imu_noise(std::ostream& out, const ImuNoise& noise) {
+  checked_values(noise);
+  out << "#Accelerometers\n"
+      << "accelerometer_noise_density: " << shortest(noise.accelerometer_noise_density)
+      << "   #Noise density (continuous-time) [m/s^2/sqrt(Hz)]\n"
+      << "accelerometer_random_walk: " << shortest(noise.accelerometer_random_walk)
+      << "   #Bias random walk [m/s^3/sqrt(Hz)]\n"
+      << "\n#Gyroscopes\n"
+      << "gyroscope_noise_density: " << shortest(noise.gyroscope_noise_density)
+      << "   #Noise density (continuous-time) [rad/s/sqrt(Hz)]\n"
+      << "gyroscope_random_walk: " << shortest(noise.gyroscope_random_walk)
+      << "   #Bias random walk [rad/s^2/sqrt(Hz)]\n"
+      << "\nrostopic: /imu0\n"
+      << "update_rate: " << shortest(noise.rate_hz) << "   #Hz\n";
+}
+
+void write_imu_noise(std::ostream& out, const ImuNoise& noise) {
+  const auto values = checked_values(noise);
   std::string text = "%YAML:1.0\nsensor_type: imu\n";
   if (noise.T_BS) {
     if (!noise.T_BS->allFinite()) throw InvalidArgument("T_BS has a non-finite entry and cannot be written");

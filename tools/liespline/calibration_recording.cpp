@@ -150,21 +150,6 @@ std::vector<OutputPath> calibration_recording_output_paths(const std::string& op
   return outputs;
 }
 
-void write_kalibr_imu_yaml(std::ostream& out, const io::ImuNoise& noise) {
-  out << "#Accelerometers\n"
-      << "accelerometer_noise_density: " << shortest(noise.accelerometer_noise_density)
-      << "   #Noise density (continuous-time) [m/s^2/sqrt(Hz)]\n"
-      << "accelerometer_random_walk: " << shortest(noise.accelerometer_random_walk)
-      << "   #Bias random walk [m/s^3/sqrt(Hz)]\n"
-      << "\n#Gyroscopes\n"
-      << "gyroscope_noise_density: " << shortest(noise.gyroscope_noise_density)
-      << "   #Noise density (continuous-time) [rad/s/sqrt(Hz)]\n"
-      << "gyroscope_random_walk: " << shortest(noise.gyroscope_random_walk)
-      << "   #Bias random walk [rad/s^2/sqrt(Hz)]\n"
-      << "\nrostopic: /imu0\n"
-      << "update_rate: " << shortest(noise.rate_hz) << "   #Hz\n";
-}
-
 CalibrationRecordingFiles write_calibration_recording(const CalibrationRecording& recording,
                                                       const std::filesystem::path& directory) {
   const CalibrationRecordingFiles files = calibration_recording_files(directory, recording.options.target.type());
@@ -175,7 +160,7 @@ CalibrationRecordingFiles write_calibration_recording(const CalibrationRecording
   OutputSet outputs;  // all of the files or none
   io::write_corner_observations(outputs.add(files.corners), simulated.frames);
   io::write_euroc_imu(outputs.add(files.imu), simulated.imu.measurements);
-  write_kalibr_imu_yaml(outputs.add(files.imu_noise), recording.imu_noise);
+  io::write_kalibr_imu_noise(outputs.add(files.imu_noise), recording.imu_noise);
   io::write_kalibr_camchain(outputs.add(files.camchain), recording.camchain);
   io::write_kalibr_target(outputs.add(files.target), recording.options.target);
   io::write_kalibr_camchain_imucam(outputs.add(files.truth_camchain), recording.camchain,

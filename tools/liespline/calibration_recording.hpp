@@ -74,10 +74,6 @@ std::vector<OutputPath> calibration_recording_output_paths(const std::string& op
                                                            const std::filesystem::path& directory,
                                                            calibration::TargetType target_type);
 
-/// Kalibr's imu.yaml (rostopic, update_rate and the four densities), numbers in their shortest
-/// round-trip form, so that io::read_imu_noise reads `noise` back (without T_BS).
-void write_kalibr_imu_yaml(std::ostream& out, const io::ImuNoise& noise);
-
 /// Writes all of the files or none (OutputSet); creates the directory if needed.
 CalibrationRecordingFiles write_calibration_recording(const CalibrationRecording& recording,
                                                       const std::filesystem::path& directory);

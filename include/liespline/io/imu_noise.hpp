@@ -42,4 +42,9 @@ ImuNoise read_imu_noise(const std::filesystem::path& path);
 void write_imu_noise(std::ostream& out, const ImuNoise& noise);
 void write_imu_noise(const std::filesystem::path& path, const ImuNoise& noise);
 
+/// Writes Kalibr's imu.yaml layout (the four densities, `rostopic: /imu0`, `update_rate`; T_BS is
+/// not part of it) with the shortest round-trip numbers, which read_imu_noise reads back. Throws
+/// InvalidArgument for a value read_imu_noise would reject.
+void write_kalibr_imu_noise(std::ostream& out, const ImuNoise& noise);
+
 }  // namespace liespline::io
