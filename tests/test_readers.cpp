@@ -516,6 +516,16 @@ TEST(ImuNoise, ReadsTheEurocSubsetWithOpenCvDirective) {
   EXPECT_EQ(*noise.T_BS, expected);
 }
 
+
+// Every value a noise file carries, bit for bit (T_BS apart).
+void expect_same_densities_and_rate(const io::ImuNoise& read, const io::ImuNoise& written) {
+  EXPECT_EQ(read.gyroscope_noise_density, written.gyroscope_noise_density);
+  EXPECT_EQ(read.gyroscope_random_walk, written.gyroscope_random_walk);
+  EXPECT_EQ(read.accelerometer_noise_density, written.accelerometer_noise_density);
+  EXPECT_EQ(read.accelerometer_random_walk, written.accelerometer_random_walk);
+  EXPECT_EQ(read.rate_hz, written.rate_hz);
+}
+
 TEST(ImuNoise, WriterReaderRoundTripIsExact) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> positive(1e-7, 1e3);
@@ -531,11 +541,7 @@ TEST(ImuNoise, WriterReaderRoundTripIsExact) {
     io::write_imu_noise(out, noise);
     ASSERT_EQ(out.str().rfind("%YAML:1.0\n", 0), 0u);
     const io::ImuNoise read = imu_noise(out.str());
-    EXPECT_EQ(read.gyroscope_noise_density, noise.gyroscope_noise_density);
-    EXPECT_EQ(read.gyroscope_random_walk, noise.gyroscope_random_walk);
-    EXPECT_EQ(read.accelerometer_noise_density, noise.accelerometer_noise_density);
-    EXPECT_EQ(read.accelerometer_random_walk, noise.accelerometer_random_walk);
-    EXPECT_EQ(read.rate_hz, noise.rate_hz);
+    expect_same_densities_and_rate(read, noise);
     ASSERT_EQ(read.T_BS.has_value(), noise.T_BS.has_value());
     if (noise.T_BS) EXPECT_EQ(*read.T_BS, *noise.T_BS);
   }
@@ -557,11 +563,7 @@ TEST(ImuNoise, KalibrLayoutRoundTripsExactly) {
     io::write_kalibr_imu_noise(out, noise);
     EXPECT_NE(out.str().find("update_rate: "), std::string::npos);
     const io::ImuNoise read = imu_noise(out.str());
-    EXPECT_EQ(read.gyroscope_noise_density, noise.gyroscope_noise_density);
-    EXPECT_EQ(read.gyroscope_random_walk, noise.gyroscope_random_walk);
-    EXPECT_EQ(read.accelerometer_noise_density, noise.accelerometer_noise_density);
-    EXPECT_EQ(read.accelerometer_random_walk, noise.accelerometer_random_walk);
-    EXPECT_EQ(read.rate_hz, noise.rate_hz);
+    expect_same_densities_and_rate(read, noise);
     EXPECT_FALSE(read.T_BS.has_value());
   }
   std::ostringstream out;
