@@ -120,6 +120,12 @@ struct CameraImuCalibrationResult {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();             ///< world (target) frame [m/s²]
   double gyroscope_normalised_rms = 0.0;      ///< RMS of the whitened gyroscope residual components
   double accelerometer_normalised_rms = 0.0;  ///< the same for the accelerometer
+  /// The gyroscope's and the accelerometer's residuals against their noise model, per IMU axis
+  /// (as the fitter reports them: trajectory_fitter.hpp, SensorResidualRms).
+  std::vector<SensorResidualRms> imu_residual_rms;
+  /// What is far from its noise model or otherwise doubtful (no convergence, a τ_c at its bound,
+  /// no posterior σ, many frames rejected), each in words with the likely cause.
+  std::vector<FitWarning> warnings;
   std::size_t imu_samples = 0;                ///< inside the spline, used
   TimeNs t_min_ns = 0, t_max_ns = 0, dt_ns = 0;  ///< the spline's interval and knot spacing
   std::size_t num_control_points = 0;
