@@ -126,6 +126,25 @@ TEST(CameraImuCalibration, RecoversTheStereoRigFromTheDefaultInitialisation) {
   EXPECT_NEAR(result.gravity.norm(), 9.81, 1e-9);
   EXPECT_LT((result.gravity - recording().gravity).norm(), 0.05);
   EXPECT_LT((result.gyroscope_bias - recording().imu.biases.front().gyroscope).norm(), 5e-3);
+  // The IMU residuals against their noise model. With 10 ms knots the spline follows frequencies
+  // up to about half its knot rate, 50 Hz, and there it absorbs the IMU noise: the corners pin
+  // the pose only at 20 Hz, and noise of a few tens of Hz integrates to pose wiggles far below
+  // what they see. The residual keeps the noise above 50 Hz, the upper half of the 200 Hz
+  // samples' spectrum: normalised RMS near √½ ≈ 0.71 and the lag-1 correlation of white noise
+  // band-limited to [f_s/4, f_s/2], the mean of cos θ over θ ∈ [π/2, π], −2/π ≈ −0.64 (measured
+  // 0.71, 0.72 and −0.54…−0.63). A wrong σ moves the first, residuals out of time order the second.
+  ASSERT_EQ(result.imu_residual_rms.size(), 2u);
+  for (const SensorResidualRms& imu : result.imu_residual_rms) {
+    EXPECT_EQ(imu.count, result.imu_samples) << imu.sensor;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GT(imu.normalised_rms[a], 0.6) << imu.sensor << " axis " << a;
+      EXPECT_LT(imu.normalised_rms[a], 0.8) << imu.sensor << " axis " << a;
+      EXPECT_LT(imu.lag1_correlation[a], -0.4) << imu.sensor << " axis " << a;
+      EXPECT_GT(imu.lag1_correlation[a], -0.75) << imu.sensor << " axis " << a;
+    }
+  }
+  EXPECT_NEAR(result.gyroscope_normalised_rms, result.imu_residual_rms[0].normalised_rms.norm() / std::sqrt(3.0), 1e-12);
+  for (const FitWarning& w : result.warnings) ADD_FAILURE() << "unexpected warning: " << w.message;
 }
 
 TEST(CameraImuCalibration, PerturbedStartValuesGiveTheSameResult) {
@@ -200,6 +219,53 @@ std::string refusal(const CameraImuCalibrationInput& input) {
     return e.what();
   }
   return "";
+}
+
+TEST(CameraImuCalibration, OptionsOutOfRangeAreNamedWithTheirValue) {
+  struct Case {
+    void (*set)(CameraImuCalibrationOptions&);
+    const char* expected;
+  };
+  const Case cases[] = {
+      {[](auto& o) { o.pixel_sigma_px = -0.5; }, "pixel_sigma_px = -0.5 is invalid"},
+      {[](auto& o) { o.knot_spacing_ns = 0; }, "knot_spacing_ns = 0 is invalid; it must be >= 1"},
+      {[](auto& o) { o.huber_scale = std::nan(""); }, "huber_scale = nan is invalid"},
+      {[](auto& o) { o.min_frames = 1; }, "min_frames = 1 is invalid; it must be >= 2"},
+      {[](auto& o) { o.max_time_offset_s = 0.0; }, "max_time_offset_s = 0 is invalid"},
+      {[](auto& o) { o.threads = 0; }, "threads = 0 is invalid"},
+      {[](auto& o) { o.max_iterations = 0; }, "max_iterations = 0 is invalid"},
+      {[](auto& o) { o.order = 4; }, "order = 4 is not compiled for the calibration; it must be 5"},
+      {[](auto& o) { o.model = TrajectoryModel::kSO3; }, "model = so3 cannot be calibrated"},
+  };
+  for (const Case& c : cases) {
+    CameraImuCalibrationOptions options;
+    c.set(options);
+    try {
+      calibrate_camera_imu(default_input(), options);
+      ADD_FAILURE() << "accepted: " << c.expected;
+    } catch (const InvalidFitOption& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The same recording with the corners' σ stated 4× too large and the gyroscope's density 5× too
+// small: both are named, the corners as weighing too little, the gyroscope as far above its model.
+TEST(CameraImuCalibration, NoiseModelsFarFromTheDataAreNamed) {
+  if (kShort) GTEST_SKIP() << kReleaseOnly;
+  CameraImuCalibrationInput input = default_input();
+  input.imu_noise.gyroscope_noise_density /= 5.0;
+  CameraImuCalibrationOptions options;
+  options.pixel_sigma_px = 2.0;
+  options.compute_covariance = false;
+  const CameraImuCalibrationResult result = calibrate_camera_imu(input, options);
+  std::string all;
+  for (const FitWarning& w : result.warnings) all += w.message + "\n";
+  EXPECT_NE(all.find("camera 0: reprojection RMS"), std::string::npos) << all;
+  EXPECT_NE(all.find("weigh too little"), std::string::npos) << all;
+  EXPECT_NE(all.find("camera 1: reprojection RMS"), std::string::npos) << all;
+  EXPECT_NE(all.find("gyroscope: residual RMS"), std::string::npos) << all;
+  EXPECT_EQ(all.find("accelerometer"), std::string::npos) << all;
 }
 
 TEST(CameraImuCalibration, RefusesACameraWithTooFewFrames) {

@@ -14,8 +14,10 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
@@ -27,6 +29,8 @@
 #include "liespline/optimisation/residuals/segment_batch.hpp"
 #include "liespline/optimisation/sqrt_information.hpp"
 #include "liespline/spline/knot_grid.hpp"
+#include "fixed_format.hpp"
+#include "residual_statistics.hpp"
 #include "solver_support.hpp"
 
 namespace liespline {
@@ -56,18 +60,53 @@ struct CameraStart {
   Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
 };
 
-void check_input(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options) {
-  if (options.model == TrajectoryModel::kSO3 || options.order != kCalibrationOrder) {
-    throw InvalidArgument("camera-IMU calibration: only the split and SE(3) models at order " +
-                          std::to_string(kCalibrationOrder) + " are compiled (model and order as given are not)");
+// Option checks name the options by their CameraImuCalibrationOptions paths, {0} in the text
+// (InvalidFitOption), so that the command line can name its own flags.
+void check_options(const CameraImuCalibrationOptions& o) {
+  const auto number = [](double value) {
+    std::ostringstream out;
+    out.precision(17);
+    out << value;
+    return out.str();
+  };
+  const auto positive = [&](double value, const char* path) {
+    if (!std::isfinite(value) || !(value > 0.0))
+      throw InvalidFitOption("{0} = " + number(value) + " is invalid; it must be finite and > 0", {path});
+  };
+  const auto at_least = [](long long value, long long lo, const char* path) {
+    if (value < lo)
+      throw InvalidFitOption("{0} = " + std::to_string(value) + " is invalid; it must be >= " + std::to_string(lo), {path});
+  };
+  if (o.model == TrajectoryModel::kSO3) {
+    throw InvalidFitOption("{0} = so3 cannot be calibrated (it has no position); use split or se3", {"model"});
   }
+  if (o.order != kCalibrationOrder) {
+    throw InvalidFitOption("{0} = " + std::to_string(o.order) + " is not compiled for the calibration; it must be " +
+                               std::to_string(kCalibrationOrder),
+                           {"order"});
+  }
+  at_least(o.knot_spacing_ns, 1, "knot_spacing_ns");
+  positive(o.pixel_sigma_px, "pixel_sigma_px");
+  positive(o.huber_scale, "huber_scale");
+  at_least(o.min_frames, 2, "min_frames");
+  positive(o.max_time_offset_s, "max_time_offset_s");
+  if (!std::isfinite(o.min_excitation_rad_s) || o.min_excitation_rad_s < 0.0) {
+    throw InvalidFitOption("{0} = " + number(o.min_excitation_rad_s) + " is invalid; it must be finite and >= 0",
+                           {"min_excitation_rad_s"});
+  }
+  at_least(o.threads, 1, "threads");
+  at_least(o.max_iterations, 1, "max_iterations");
+  positive(o.function_tolerance, "function_tolerance");
+  positive(o.gradient_tolerance, "gradient_tolerance");
+  positive(o.parameter_tolerance, "parameter_tolerance");
+}
+
+void check_input(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options) {
+  check_options(options);
   if (input.cameras.empty()) throw InvalidArgument("camera-IMU calibration: no cameras given");
-  if (!(options.knot_spacing_ns > 0) || !(options.pixel_sigma_px > 0.0) || !std::isfinite(options.pixel_sigma_px) ||
-      !(options.huber_scale > 0.0) || options.min_frames < 2 || !(options.max_time_offset_s > 0.0) ||
-      options.threads < 1 || options.max_iterations < 1 || !(input.gravity_magnitude > 0.0)) {
-    throw InvalidArgument("camera-IMU calibration: options out of range (knot spacing, pixel sigma, Huber scale and "
-                          "max time offset must be > 0, min_frames >= 2, threads and max_iterations >= 1, "
-                          "gravity magnitude > 0)");
+  if (!std::isfinite(input.gravity_magnitude) || !(input.gravity_magnitude > 0.0)) {
+    throw InvalidArgument("camera-IMU calibration: gravity magnitude " + std::to_string(input.gravity_magnitude) +
+                          " m/s^2 is invalid; it must be finite and > 0");
   }
   for (const CalibrationCamera& camera : input.cameras) camera.intrinsics.check();
   for (const io::CornerFrame& frame : input.frames) {
@@ -285,24 +324,29 @@ class CalibrationProblem {
     for (std::size_t c = 0; c < sum.size(); ++c) {
       result.cameras[c].reprojection_rms_px = components[c] ? std::sqrt(sum[c] / double(components[c])) : 0.0;
     }
-    result.gyroscope_normalised_rms = imu_rms(gyroscope_);
-    result.accelerometer_normalised_rms = imu_rms(accelerometer_);
+    const ImuWeights W = imu_weights(input_.imu_noise);
+    result.imu_residual_rms = {imu_statistics(gyroscope_, "gyroscope", "rad/s", 1.0 / W.gyroscope(0, 0)),
+                               imu_statistics(accelerometer_, "accelerometer", "m/s^2", 1.0 / W.accelerometer(0, 0))};
+    const auto rms = [](const SensorResidualRms& s) { return std::sqrt(s.normalised_rms.squaredNorm() / 3.0); };
+    result.gyroscope_normalised_rms = rms(result.imu_residual_rms[0]);
+    result.accelerometer_normalised_rms = rms(result.imu_residual_rms[1]);
   }
 
  private:
+  // The batches are in segment order and their samples in time order: the statistics' lag-1
+  // correlation sees the residuals in time order.
   template <class Residual>
-  static double imu_rms(const std::vector<std::pair<std::vector<Residual>, std::vector<double*>>>& batches) {
-    double sum = 0.0;
-    std::size_t n = 0;
+  static SensorResidualRms imu_statistics(const std::vector<std::pair<std::vector<Residual>, std::vector<double*>>>& batches,
+                                          std::string sensor, std::string unit, double sigma) {
+    fitting::ResidualStatistics statistics;
     for (const auto& [samples, blocks] : batches) {
       for (const Residual& s : samples) {
         Eigen::Vector3d r;
         s(blocks.data(), r.data());
-        sum += r.squaredNorm();
-        n += 3;
+        statistics.add(r);
       }
     }
-    return n ? std::sqrt(sum / double(n)) : 0.0;
+    return statistics.result(std::move(sensor), std::move(unit), sigma);
   }
 
   void add_imu() {
@@ -517,6 +561,58 @@ void solve_calibration(const CameraImuCalibrationInput& input, const CameraImuCa
   problem.statistics(result);
 }
 
+using fitting::fixed;
+
+/// What in the result is far from its noise model or otherwise doubtful (CameraImuCalibrationResult::warnings).
+std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& result,
+                                             const CameraImuCalibrationOptions& options) {
+  std::vector<FitWarning> warnings = noise_model_warnings(result.imu_residual_rms);
+  if (!result.converged) {
+    warnings.push_back({"solver", "the solver did not converge (" + result.termination +
+                                      "): the calibration may be off; allow more iterations (max_iterations " +
+                                      std::to_string(options.max_iterations) + ") or give better start values"});
+  }
+  for (std::size_t c = 0; c < result.cameras.size(); ++c) {
+    const CalibratedCamera& camera = result.cameras[c];
+    const std::string name = "camera " + std::to_string(c);
+    const double level = camera.reprojection_rms_px / options.pixel_sigma_px;
+    if (level > kNoiseModelFactor) {
+      warnings.push_back({name, name + ": reprojection RMS " + fixed(camera.reprojection_rms_px, 3) + " px is " +
+                                    fixed(level, 1) + "x the corner sigma of " + fixed(options.pixel_sigma_px, 3) +
+                                    " px: intrinsics that do not fit this camera, a rolling shutter, mis-detected "
+                                    "corners, or a pixel sigma set too small; the posterior sigmas are too optimistic"});
+    } else if (camera.corners > 0 && level < 1.0 / kNoiseModelFactor) {
+      warnings.push_back({name, name + ": reprojection RMS " + fixed(camera.reprojection_rms_px, 3) + " px is only " +
+                                    fixed(level, 2) + "x the corner sigma of " + fixed(options.pixel_sigma_px, 3) +
+                                    " px: the corners weigh too little against the IMU and the posterior sigmas "
+                                    "are pessimistic; a pixel sigma near the RMS weighs them right"});
+    }
+    // Gaussian corners put ~0.5 % beyond 3σ on some axis; a few percent is a distribution with tails.
+    const double outlier_share = camera.corners ? double(camera.outliers) / double(camera.corners) : 0.0;
+    if (outlier_share > 0.02) {
+      warnings.push_back({name, name + ": " + std::to_string(camera.outliers) + " of " + std::to_string(camera.corners) +
+                                    " corners (" + fixed(100.0 * outlier_share, 1) + " %) lie beyond " +
+                                    fixed(kCornerOutlierSigmas, 0) + " sigma: mis-detected corners or a camera model "
+                                    "that does not fit the lens"});
+    }
+    if (camera.frames > 0 && double(camera.frames_rejected) > 0.1 * double(camera.frames)) {
+      warnings.push_back({name, name + ": " + std::to_string(camera.frames_rejected) + " of " +
+                                    std::to_string(camera.frames) + " frames have no target pose (too few corners, "
+                                    "corners on one line, or corners the intrinsics do not unproject) and are not used"});
+    }
+    if (std::abs(camera.time_offset_s) >= options.max_time_offset_s * (1.0 - 1e-6)) {
+      warnings.push_back({name, name + ": the time offset " + fixed(1e3 * camera.time_offset_s, 3) +
+                                    " ms is at its bound (max_time_offset_s " + fixed(options.max_time_offset_s, 3) +
+                                    " s): the true offset may be larger; raise the bound"});
+    }
+    if (options.compute_covariance && (!camera.camera_from_imu_sigma || !camera.time_offset_sigma_s)) {
+      warnings.push_back({name, name + ": no posterior sigma: the problem is rank deficient at the solution, some "
+                                    "unknown is not determined by the data (too little rotation or acceleration)"});
+    }
+  }
+  return warnings;
+}
+
 }  // namespace
 
 CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
@@ -569,6 +665,7 @@ CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput&
   result.t_max_ns = x.grid.t_max_ns();
   result.dt_ns = x.grid.dt_ns;
   result.num_control_points = x.grid.num_control_points;
+  result.warnings = calibration_warnings(result, options);
   return result;
 }
 

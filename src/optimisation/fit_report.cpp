@@ -10,17 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "liespline/optimisation/trajectory_fitter.hpp"
+#include "fixed_format.hpp"
 
 namespace liespline {
 namespace {
 
-std::string fixed(double value, int digits) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << value;
-  return out.str();
-}
+using fitting::fixed;
 
 const char* axis_name(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
 

@@ -142,8 +142,9 @@ struct CameraImuCalibrationResult {
 /// or with a corner id off the target, invalid intrinsics, a model or order not compiled, a
 /// camera with fewer than options.min_frames usable frames, IMU samples not strictly increasing
 /// or not covering the frames' span (within max_time_offset_s), a τ_c the angular speeds do not
-/// determine (no start value), too little rotation about some axis (the rotation step names it),
-/// or options out of range.
+/// determine (no start value), too little rotation about some axis (the rotation step names it);
+/// InvalidFitOption (an InvalidArgument naming the option by its field name and its value) for
+/// options out of range.
 CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
                                                 const CameraImuCalibrationOptions& options = {});
 
