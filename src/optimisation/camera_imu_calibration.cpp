@@ -5,60 +5,31 @@
 #include "liespline/optimisation/camera_imu_calibration.hpp"
 
 #include <ceres/ceres.h>
-#include <ceres/sphere_manifold.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <memory>
 #include <sstream>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
+#include "camera_imu_problem.hpp"
+#include "fixed_format.hpp"
 #include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
 #include "liespline/calibration/time_offset_correlation.hpp"
 #include "liespline/optimisation/initialisation.hpp"
-#include "liespline/optimisation/lie_group_manifold.hpp"
-#include "liespline/optimisation/residuals/corner_residual.hpp"
-#include "liespline/optimisation/residuals/imu_residuals.hpp"
-#include "liespline/optimisation/residuals/segment_batch.hpp"
-#include "liespline/optimisation/sqrt_information.hpp"
-#include "liespline/spline/knot_grid.hpp"
-#include "fixed_format.hpp"
-#include "residual_statistics.hpp"
-#include "solver_support.hpp"
 
 namespace liespline {
+namespace fitting {
 namespace {
 
 constexpr int K = kCalibrationOrder;
-template <class Model>
-using Gyroscope = GyroscopeResidual<Model, ResidualOptions{.bias_order = 1}>;
-template <class Model>
-using Accelerometer = AccelerometerResidual<Model, ResidualOptions{.bias_order = 1, .estimate_gravity = true}>;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-/// A camera frame with its target pose from the planar-pose step.
-struct PosedFrame {
-  const io::CornerFrame* frame;
-  SE3d world_from_camera;  // T_w_c = T_c_t⁻¹ (world = target)
-};
-
-/// What the initialisation found for one camera.
-struct CameraStart {
-  std::vector<PosedFrame> frames;  // time order
-  std::size_t rejected = 0;
-  SE3d camera_from_imu;
-  double time_offset_s = 0.0;
-  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
-};
 
 // Option checks name the options by their CameraImuCalibrationOptions paths, {0} in the text
 // (InvalidFitOption), so that the command line can name its own flags.
@@ -231,217 +202,8 @@ void rotation_and_time_offset(const CameraImuCalibrationInput& input, const Came
       SE3d(rotation.camera_from_imu, Eigen::Vector3d::Zero()));
 }
 
-/// The unknowns: the spline's control points and the calibration blocks.
-struct Unknowns {
-  KnotGrid grid;
-  bool se3 = false;                         // the joint SE(3) model: `poses`; the split model: the other two
-  std::vector<Eigen::Matrix<double, 7, 1>> poses;  // SE3 control points [q, t]
-  std::vector<Eigen::Vector4d> rotations;  // SO3 control points [q]
-  std::vector<Eigen::Vector3d> positions;
-  std::vector<Eigen::Matrix<double, 7, 1>> camera_from_imu;  // per camera [q, t]
-  std::vector<double> tau0_s, delta_tau_s;                   // τ_c = τ0 + δτ; frames placed at t + τ0
-  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accelerometer_bias = Eigen::Vector3d::Zero();
-  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
-
-  void append_trajectory(std::size_t first, bool rotation, bool position, std::vector<double*>& blocks) {
-    if (se3) {  // one block per control point, whatever the residual reads
-      for (int j = 0; j < K; ++j) blocks.push_back(poses[first + j].data());
-      return;
-    }
-    for (int j = 0; rotation && j < K; ++j) blocks.push_back(rotations[first + j].data());
-    for (int j = 0; position && j < K; ++j) blocks.push_back(positions[first + j].data());
-  }
-};
-
-/// The corner residuals of one camera frame, with the blocks they read.
-template <class Model, class Camera>
-struct FrameBlock {
-  int camera;
-  std::vector<CornerResidual<Model, Camera>> corners;
-  std::vector<double*> blocks;
-};
-
-/// The residuals of the problem, as built for the current τ0 (rebuilt when frames change segment).
-template <class Model>
-class CalibrationProblem {
- public:
-  CalibrationProblem(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
-                     const std::vector<CameraStart>& starts, Unknowns& x)
-      : input_(input), options_(options), starts_(starts), x_(x), huber_(options.huber_scale) {}
-
-  /// Builds the problem; per camera the frames used, dropped and the corners.
-  void build(std::vector<CalibratedCamera>& cameras) {
-    // The manifolds are members shared by many blocks: the problem must not delete them.
-    ceres::Problem::Options problem_options;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_ = std::make_unique<ceres::Problem>(problem_options);
-    add_imu();
-    for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
-      cameras[c].frames_used = cameras[c].frames_outside = cameras[c].corners = 0;
-      visit_camera_model(input_.cameras[c].intrinsics.kind, [&]<class Camera>() { add_camera<Camera>(int(c), cameras[c]); });
-    }
-    for (auto& R : x_.rotations) {
-      if (problem_->HasParameterBlock(R.data())) problem_->SetManifold(R.data(), &so3_manifold_);
-    }
-    for (auto& X : x_.poses) {
-      if (problem_->HasParameterBlock(X.data())) problem_->SetManifold(X.data(), &se3_manifold_);
-    }
-    problem_->SetManifold(x_.gravity.data(), &sphere_manifold_);
-    for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
-      if (!problem_->HasParameterBlock(x_.camera_from_imu[c].data())) continue;
-      problem_->SetManifold(x_.camera_from_imu[c].data(), &se3_manifold_);
-      problem_->SetParameterLowerBound(&x_.delta_tau_s[c], 0, -options_.max_time_offset_s - x_.tau0_s[c]);
-      problem_->SetParameterUpperBound(&x_.delta_tau_s[c], 0, options_.max_time_offset_s - x_.tau0_s[c]);
-    }
-  }
-
-  ceres::Problem& problem() { return *problem_; }
-
-  /// Whether some frame's t + τ_c left the segment it was placed on.
-  bool frames_left_their_segments() const {
-    bool left = false;
-    for_each_frame([&](const auto& f) {
-      left = left || !f.corners.front().location().contains(x_.delta_tau_s[f.camera]);
-    });
-    return left;
-  }
-
-  /// Reprojection RMS and outliers per camera; normalised IMU RMS.
-  void statistics(CameraImuCalibrationResult& result) const {
-    std::vector<double> sum(input_.cameras.size(), 0.0);
-    std::vector<std::size_t> components(input_.cameras.size(), 0);
-    for (auto& camera : result.cameras) camera.outliers = 0;
-    for_each_frame([&](const auto& f) {
-      for (const auto& corner : f.corners) {
-        Eigen::Vector2d r;
-        if (!corner(f.blocks.data(), r.data())) continue;
-        sum[f.camera] += r.squaredNorm() * options_.pixel_sigma_px * options_.pixel_sigma_px;
-        components[f.camera] += 2;
-        if (r.cwiseAbs().maxCoeff() > kCornerOutlierSigmas) ++result.cameras[f.camera].outliers;
-      }
-    });
-    for (std::size_t c = 0; c < sum.size(); ++c) {
-      result.cameras[c].reprojection_rms_px = components[c] ? std::sqrt(sum[c] / double(components[c])) : 0.0;
-    }
-    const ImuWeights W = imu_weights(input_.imu_noise);
-    result.imu_residual_rms = {imu_statistics(gyroscope_, "gyroscope", "rad/s", 1.0 / W.gyroscope(0, 0)),
-                               imu_statistics(accelerometer_, "accelerometer", "m/s^2", 1.0 / W.accelerometer(0, 0))};
-    const auto rms = [](const SensorResidualRms& s) { return std::sqrt(s.normalised_rms.squaredNorm() / 3.0); };
-    result.gyroscope_normalised_rms = rms(result.imu_residual_rms[0]);
-    result.accelerometer_normalised_rms = rms(result.imu_residual_rms[1]);
-  }
-
- private:
-  // The batches are in segment order and their samples in time order: the statistics' lag-1
-  // correlation sees the residuals in time order.
-  template <class Residual>
-  static SensorResidualRms imu_statistics(const std::vector<std::pair<std::vector<Residual>, std::vector<double*>>>& batches,
-                                          std::string sensor, std::string unit, double sigma) {
-    fitting::ResidualStatistics statistics;
-    for (const auto& [samples, blocks] : batches) {
-      for (const Residual& s : samples) {
-        Eigen::Vector3d r;
-        s(blocks.data(), r.data());
-        statistics.add(r);
-      }
-    }
-    return statistics.result(std::move(sensor), std::move(unit), sigma);
-  }
-
-  void add_imu() {
-    const ImuWeights W = imu_weights(input_.imu_noise);
-    std::map<std::size_t, std::vector<Gyroscope<Model>>> gyroscope;
-    std::map<std::size_t, std::vector<Accelerometer<Model>>> accelerometer;
-    const ImuCalibration calibration{.gravity = x_.gravity};
-    for (const ImuSample& s : input_.imu) {
-      if (!x_.grid.contains(s.t_ns)) continue;
-      const SegmentLocation at = locate(x_.grid, s.t_ns);
-      gyroscope[at.index].emplace_back(at, s.gyro, W.gyroscope, calibration);
-      accelerometer[at.index].emplace_back(at, s.accel, W.accelerometer, calibration);
-    }
-    gyroscope_.clear();
-    accelerometer_.clear();
-    for (auto& [index, samples] : gyroscope) {
-      std::vector<double*> blocks;
-      x_.append_trajectory(index, true, false, blocks);
-      blocks.push_back(x_.gyroscope_bias.data());
-      problem_->AddResidualBlock(new SegmentBatchCostFunction<Gyroscope<Model>>(samples), nullptr, blocks);
-      gyroscope_.emplace_back(std::move(samples), std::move(blocks));
-    }
-    for (auto& [index, samples] : accelerometer) {
-      std::vector<double*> blocks;
-      x_.append_trajectory(index, true, true, blocks);
-      blocks.push_back(x_.accelerometer_bias.data());
-      blocks.push_back(x_.gravity.data());
-      problem_->AddResidualBlock(new SegmentBatchCostFunction<Accelerometer<Model>>(samples), nullptr, blocks);
-      accelerometer_.emplace_back(std::move(samples), std::move(blocks));
-    }
-  }
-
-  template <class Camera>
-  void add_camera(int c, CalibratedCamera& out) {
-    auto& frames = std::get<std::vector<FrameBlock<Model, Camera>>>(frames_);
-    std::erase_if(frames, [c](const FrameBlock<Model, Camera>& f) { return f.camera == c; });
-    CameraCalibration<Camera> fixed;
-    fixed.camera_from_imu = SE3d::from_parameters(x_.camera_from_imu[c]);
-    fixed.intrinsics = input_.cameras[c].intrinsics.template fixed_size_parameters<Camera>();
-    const auto W = sqrt_information_from_sigma<2>(options_.pixel_sigma_px);
-    const TimeNs tau0_ns = seconds_to_ns(x_.tau0_s[c]);
-    for (const PosedFrame& posed : starts_[c].frames) {
-      const TimeNs t = posed.frame->t_ns + tau0_ns;
-      if (!x_.grid.contains(t)) {
-        ++out.frames_outside;
-        continue;
-      }
-      FrameBlock<Model, Camera> f{c, {}, {}};
-      const SegmentLocation at = locate(x_.grid, t);
-      for (const io::CornerPixel& corner : posed.frame->corners) {
-        f.corners.emplace_back(at, input_.target.corner_position(corner.corner_id), corner.pixel, W, fixed);
-      }
-      x_.append_trajectory(at.index, true, true, f.blocks);
-      f.blocks.push_back(x_.camera_from_imu[c].data());
-      f.blocks.push_back(&x_.delta_tau_s[c]);
-      problem_->AddResidualBlock(new SegmentBatchCostFunction<CornerResidual<Model, Camera>>(
-                                     f.corners, options_.huber ? &huber_ : nullptr),
-                                 nullptr, f.blocks);
-      ++out.frames_used;
-      out.corners += f.corners.size();
-      frames.push_back(std::move(f));
-    }
-  }
-
-  template <class Visitor>
-  void for_each_frame(Visitor&& visit) const {
-    std::apply([&](const auto&... lists) { (..., [&] { for (const auto& f : lists) visit(f); }()); }, frames_);
-  }
-
-  template <class... Cameras>
-  using FrameLists = std::tuple<std::vector<FrameBlock<Model, Cameras>>...>;
-  template <class List>
-  struct FrameListsOf;
-  template <class... Cameras>
-  struct FrameListsOf<CameraModelList<Cameras...>> {
-    using type = FrameLists<Cameras...>;
-  };
-
- private:
-  const CameraImuCalibrationInput& input_;
-  const CameraImuCalibrationOptions& options_;
-  const std::vector<CameraStart>& starts_;  // the posed frames per camera
-  Unknowns& x_;
-  ceres::HuberLoss huber_;
-  LieGroupManifold<SO3d> so3_manifold_;
-  LieGroupManifold<SE3d> se3_manifold_;
-  ceres::SphereManifold<3> sphere_manifold_;
-  std::unique_ptr<ceres::Problem> problem_;
-  typename FrameListsOf<CameraModelTypes>::type frames_;
-  std::vector<std::pair<std::vector<Gyroscope<Model>>, std::vector<double*>>> gyroscope_;
-  std::vector<std::pair<std::vector<Accelerometer<Model>>, std::vector<double*>>> accelerometer_;
-};
-
 /// Step 3: the knot grid over the frames' IMU times and the start values of the unknowns.
-Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+CalibrationUnknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
                       const std::vector<CameraStart>& starts) {
   // The frames' times on the camera clocks widened by the largest |τ_c|, where the IMU has
   // samples: room for τ_c to move every frame, and knots that do not depend on the start values
@@ -454,7 +216,7 @@ Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCal
   const TimeNs margin = seconds_to_ns(options.max_time_offset_s);
   first = std::max(first - margin, input.imu.front().t_ns);
   last = std::min(last + margin, input.imu.back().t_ns);
-  Unknowns x{KnotGrid::covering(first, last, options.knot_spacing_ns, K), options.model == TrajectoryModel::kSE3};
+  CalibrationUnknowns x{KnotGrid::covering(first, last, options.knot_spacing_ns, K), options.model == TrajectoryModel::kSE3};
   // The IMU poses of the first camera's frames, T_w_i = T_w_c·T_c_i at t + τ_c, interpolated at
   // the control points (as the fitter starts).
   std::vector<PoseSample> poses;
@@ -487,81 +249,6 @@ Unknowns start_values(const CameraImuCalibrationInput& input, const CameraImuCal
   }
   return x;
 }
-
-/// Step 5: posterior σ of T_c_i (tangent) and τ_c per camera.
-void posterior_sigmas(ceres::Problem& problem, Unknowns& x, std::vector<CalibratedCamera>& cameras) {
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::SPARSE_QR;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks;
-  for (std::size_t c = 0; c < cameras.size(); ++c) {
-    if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
-    blocks.emplace_back(x.camera_from_imu[c].data(), x.camera_from_imu[c].data());
-    blocks.emplace_back(&x.delta_tau_s[c], &x.delta_tau_s[c]);
-  }
-  if (!covariance.Compute(blocks, &problem)) return;  // rank-deficient: left unset
-  for (std::size_t c = 0; c < cameras.size(); ++c) {
-    if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
-    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-    double variance = 0.0;
-    if (covariance.GetCovarianceBlockInTangentSpace(x.camera_from_imu[c].data(), x.camera_from_imu[c].data(),
-                                                    C.data()) &&
-        C.allFinite()) {
-      cameras[c].camera_from_imu_sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();
-    }
-    if (covariance.GetCovarianceBlock(&x.delta_tau_s[c], &x.delta_tau_s[c], &variance) && std::isfinite(variance) &&
-        variance >= 0.0) {
-      cameras[c].time_offset_sigma_s = std::sqrt(variance);
-    }
-  }
-}
-
-/// Step 4 and 5 on the trajectory model: the solves, the posterior σ and the residual statistics.
-template <class Model>
-void solve_calibration(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
-                       const std::vector<CameraStart>& starts, Unknowns& x, CameraImuCalibrationResult& result) {
-  FitOptions solve;
-  solve.threads = options.threads;
-  solve.max_iterations = options.max_iterations;
-  solve.function_tolerance = options.function_tolerance;
-  solve.gradient_tolerance = options.gradient_tolerance;
-  solve.parameter_tolerance = options.parameter_tolerance;
-  ceres::Solver::Options solver = fitting::solver_options(solve);
-  std::unique_ptr<fitting::ProgressCallback> callback;
-  if (options.progress) {
-    callback = std::make_unique<fitting::ProgressCallback>(options.progress);
-    solver.callbacks.push_back(callback.get());
-  }
-
-  const Clock::time_point solve_start = Clock::now();
-  CalibrationProblem<Model> problem(input, options, starts, x);
-  for (result.solves = 1;; ++result.solves) {
-    problem.build(result.cameras);
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver, &problem.problem(), &summary);
-    if (callback && callback->error) std::rethrow_exception(callback->error);
-    if (result.solves == 1) result.initial_cost = summary.initial_cost;
-    result.final_cost = summary.final_cost;
-    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
-    result.termination = summary.message;
-    result.converged = summary.termination_type == ceres::CONVERGENCE;
-    if (result.solves >= kMaxCalibrationSolves || !problem.frames_left_their_segments()) break;
-    // Frames placed on a segment their time no longer lies in: place them again at the new τ_c.
-    for (std::size_t c = 0; c < x.tau0_s.size(); ++c) {
-      x.tau0_s[c] += x.delta_tau_s[c];
-      x.delta_tau_s[c] = 0.0;
-    }
-  }
-  result.solve_time_s = seconds_since(solve_start);
-
-  const Clock::time_point covariance_start = Clock::now();
-  if (options.compute_covariance) posterior_sigmas(problem.problem(), x, result.cameras);
-  result.covariance_time_s = seconds_since(covariance_start);
-
-  problem.statistics(result);
-}
-
-using fitting::fixed;
 
 /// What in the result is far from its noise model or otherwise doubtful (CameraImuCalibrationResult::warnings).
 std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& result,
@@ -615,11 +302,39 @@ std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& r
 
 }  // namespace
 
-CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
-                                                const CameraImuCalibrationOptions& options) {
+void posterior_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
+    blocks.emplace_back(x.camera_from_imu[c].data(), x.camera_from_imu[c].data());
+    blocks.emplace_back(&x.delta_tau_s[c], &x.delta_tau_s[c]);
+  }
+  if (!covariance.Compute(blocks, &problem)) return;  // rank-deficient: left unset
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
+    Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
+    double variance = 0.0;
+    if (covariance.GetCovarianceBlockInTangentSpace(x.camera_from_imu[c].data(), x.camera_from_imu[c].data(),
+                                                    C.data()) &&
+        C.allFinite()) {
+      cameras[c].camera_from_imu_sigma = C.diagonal().cwiseMax(0.0).cwiseSqrt();
+    }
+    if (covariance.GetCovarianceBlock(&x.delta_tau_s[c], &x.delta_tau_s[c], &variance) && std::isfinite(variance) &&
+        variance >= 0.0) {
+      cameras[c].time_offset_sigma_s = std::sqrt(variance);
+    }
+  }
+}
+
+
+CalibrationStart initialise_calibration(const CameraImuCalibrationInput& input,
+                                        const CameraImuCalibrationOptions& options,
+                                        CameraImuCalibrationResult& result) {
   const Clock::time_point start = Clock::now();
   check_input(input, options);
-  CameraImuCalibrationResult result;
   result.cameras.resize(input.cameras.size());
   std::vector<CameraStart> starts;
   for (int c = 0; c < static_cast<int>(input.cameras.size()); ++c) {
@@ -647,11 +362,13 @@ CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput&
     out.initial_camera_from_imu = starts.back().camera_from_imu;
     out.initial_time_offset_s = starts.back().time_offset_s;
   }
-  Unknowns x = start_values(input, options, starts);
+  CalibrationUnknowns x = start_values(input, options, starts);
   result.initialisation_time_s = seconds_since(start);
+  return {std::move(starts), std::move(x)};
+}
 
-  if (x.se3) solve_calibration<SE3PoseModel<K>>(input, options, starts, x, result);
-  else solve_calibration<SplitPoseModel<K>>(input, options, starts, x, result);
+void finish_calibration(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+                        const CalibrationUnknowns& x, CameraImuCalibrationResult& result) {
   for (std::size_t c = 0; c < result.cameras.size(); ++c) {
     result.cameras[c].camera_from_imu = SE3d::from_parameters_projected(x.camera_from_imu[c]);
     result.cameras[c].time_offset_s = x.tau0_s[c] + x.delta_tau_s[c];
@@ -666,6 +383,18 @@ CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput&
   result.dt_ns = x.grid.dt_ns;
   result.num_control_points = x.grid.num_control_points;
   result.warnings = calibration_warnings(result, options);
+}
+
+}  // namespace fitting
+
+CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput& input,
+                                                const CameraImuCalibrationOptions& options) {
+  constexpr int K = kCalibrationOrder;
+  CameraImuCalibrationResult result;
+  fitting::CalibrationStart start = fitting::initialise_calibration(input, options, result);
+  if (start.x.se3) fitting::solve_calibration<SE3PoseModel<K>>(input, options, start, fitting::AnalyticBlocks{}, result);
+  else fitting::solve_calibration<SplitPoseModel<K>>(input, options, start, fitting::AnalyticBlocks{}, result);
+  fitting::finish_calibration(input, options, start.x, result);
   return result;
 }
 

@@ -50,6 +50,8 @@ enum class CameraModelKind {
 template <class... Models>
 struct CameraModelList {
   static constexpr std::size_t size = sizeof...(Models);
+  template <class Model>
+  static constexpr bool contains = (std::is_same_v<Model, Models> || ...);
   template <std::size_t I>
   using At = std::tuple_element_t<I, std::tuple<Models...>>;
   /// Calls visit.template operator()<Model>() for every model, in order.

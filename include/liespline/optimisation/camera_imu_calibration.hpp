@@ -136,6 +136,8 @@ struct CameraImuCalibrationResult {
   std::string termination;
   bool converged = false;
   double initialisation_time_s = 0.0, solve_time_s = 0.0, covariance_time_s = 0.0;  ///< wall clock
+  /// Parts of solve_time_s as Ceres reports them, summed over the solves [s].
+  double jacobian_evaluation_time_s = 0.0, residual_evaluation_time_s = 0.0, linear_solver_time_s = 0.0;
 };
 
 /// Throws InvalidArgument (naming what is missing) for: no cameras, a frame of an unknown camera
