@@ -24,3 +24,9 @@ if(TARGET liespline::fit)
   liespline_add_benchmark(bench_euroc_fit liespline::fit)
   target_compile_definitions(bench_euroc_fit PRIVATE LIESPLINE_DEFAULT_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endif()
+# The paper's camera–IMU calibration experiment (Table 3): the library's own calibration problem
+# (an internal header of the fit library, src/optimisation) solved with each differentiation.
+if(TARGET liespline::fit)
+  liespline_add_benchmark(bench_camera_imu_calibration liespline::fit)
+  target_include_directories(bench_camera_imu_calibration PRIVATE ${PROJECT_SOURCE_DIR}/src/optimisation)
+endif()

@@ -109,8 +109,10 @@ void expect_within_three_sigma(const CameraImuCalibrationResult& result, const s
   std::cout << what << ": " << result.iterations << " iterations, " << result.solves << " solves, cost "
             << result.initial_cost << " -> " << result.final_cost << ", gyro/accel normalised RMS "
             << result.gyroscope_normalised_rms << " / " << result.accelerometer_normalised_rms << ", times init "
-            << result.initialisation_time_s << " s, solve " << result.solve_time_s << " s, covariance "
-            << result.covariance_time_s << " s (" << result.termination << ")\n";
+            << result.initialisation_time_s << " s, solve " << result.solve_time_s << " s (Jacobians "
+            << result.jacobian_evaluation_time_s << " s, residuals " << result.residual_evaluation_time_s
+            << " s, linear solver " << result.linear_solver_time_s << " s), covariance " << result.covariance_time_s
+            << " s (" << result.termination << ")\n";
 }
 
 TEST(CameraImuCalibration, RecoversTheStereoRigFromTheDefaultInitialisation) {
@@ -219,6 +221,28 @@ std::string refusal(const CameraImuCalibrationInput& input) {
     return e.what();
   }
   return "";
+}
+
+// The posterior from the marginalised information (the default) against ceres::Covariance's
+// sparse QR of the whole Jacobian: the same solve, the same σ up to round-off.
+TEST(CameraImuCalibration, MarginalInformationAndSparseQRGiveTheSamePosterior) {
+  CameraImuCalibrationOptions options;
+  options.covariance_algorithm = CovarianceAlgorithm::kCeresSparseQR;
+  const CameraImuCalibrationResult qr = calibrate_camera_imu(default_input(), options);
+  const CameraImuCalibrationResult& marginal = default_result();
+  ASSERT_EQ(qr.final_cost, marginal.final_cost);
+  for (std::size_t c = 0; c < qr.cameras.size(); ++c) {
+    ASSERT_TRUE(qr.cameras[c].camera_from_imu_sigma && marginal.cameras[c].camera_from_imu_sigma) << "camera " << c;
+    ASSERT_TRUE(qr.cameras[c].time_offset_sigma_s && marginal.cameras[c].time_offset_sigma_s) << "camera " << c;
+    const Eigen::Matrix<double, 6, 1>& a = *qr.cameras[c].camera_from_imu_sigma;
+    const Eigen::Matrix<double, 6, 1>& b = *marginal.cameras[c].camera_from_imu_sigma;
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(b[i], a[i], 1e-6 * a[i]) << "camera " << c << " T_c_i component " << i;
+    EXPECT_NEAR(*marginal.cameras[c].time_offset_sigma_s, *qr.cameras[c].time_offset_sigma_s,
+                1e-6 * *qr.cameras[c].time_offset_sigma_s)
+        << "camera " << c;
+  }
+  std::cout << "covariance: sparse QR " << qr.covariance_time_s << " s, marginal information "
+            << marginal.covariance_time_s << " s\n";
 }
 
 TEST(CameraImuCalibration, OptionsOutOfRangeAreNamedWithTheirValue) {

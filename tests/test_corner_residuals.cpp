@@ -87,11 +87,11 @@ struct CornerScene {
   }
 
   /// A corner the camera sees at p_c ≈ (0.15, −0.1, 1) m (± 5 cm), measured at `measured`.
-  Residual corner(std::mt19937& rng, const Eigen::Vector2d& measured) const {
+  Residual corner(std::mt19937& rng, const Eigen::Vector2d& measured, double row = kRow) const {
     const Eigen::Vector3d p_c = Eigen::Vector3d(0.15, -0.1, 1.0) + 0.05 * test::random_vector<Eigen::Vector3d>(rng);
     const Eigen::Vector3d corner =
         (fixed.world_from_target.inverse() * imu_pose * fixed.camera_from_imu.inverse()).act(p_c);
-    return Residual(at, corner, measured, random_weight<2>(rng), fixed, kRow);
+    return Residual(at, corner, measured, random_weight<2>(rng), fixed, row);
   }
 
   Blocks blocks;
@@ -149,15 +149,22 @@ TYPED_TEST(CornerResiduals, NearIdentityAndLargeRotationsAtSegmentEnds) {
 
 // One camera frame is one Ceres block (SegmentBatchCostFunction): its rows are the per-corner
 // residuals and Jacobians, and a Huber loss inside it acts per corner (the cost and gradient of
-// the problem equal those of one block per corner with the loss on each).
-TEST(CornerResidual, OneFrameIsOneBlockWithTheLossPerCorner) {
-  using Scene = CornerScene<SplitPoseModel<4>, DoubleSphereCamera, kCalibration>;
-  using Residual = Scene::Residual;
+// the problem equal those of one block per corner with the loss on each). The batch evaluates
+// the trajectory once for consecutive corners at the same time: all of a global-shutter image
+// (kCalibration), and pairs of corners on the same row with a rolling shutter (kRollingShutter:
+// rows 300, 300, 310, 310, ...), which must give each corner its own row's time.
+constexpr CameraResidualOptions kRollingShutter{.estimate_line_delay = true};
+
+template <CameraResidualOptions Options>
+void expect_frame_block_equals_corner_blocks() {
+  using Scene = CornerScene<SplitPoseModel<4>, DoubleSphereCamera, Options>;
+  using Residual = typename Scene::Residual;
   std::mt19937 rng(53);
   const Scene scene(rng, 0.5, 0.6);
   std::vector<Residual> corners;
   for (int n = 0; n < 12; ++n) {
-    corners.push_back(scene.corner(rng, Eigen::Vector2d(255, 255) + test::random_vector<Eigen::Vector2d>(rng, 40.0)));
+    corners.push_back(scene.corner(rng, Eigen::Vector2d(255, 255) + test::random_vector<Eigen::Vector2d>(rng, 40.0),
+                                   Scene::kRow + 10.0 * (n / 2)));
   }
   const SegmentBatchCostFunction<Residual> frame(corners);
   ASSERT_EQ(frame.num_residuals(), 24);
@@ -189,6 +196,15 @@ TEST(CornerResidual, OneFrameIsOneBlockWithTheLossPerCorner) {
   const auto [cost_per_frame, gradient_per_frame] = cost_and_gradient(true);
   EXPECT_NEAR(cost_per_frame, cost_per_corner, 1e-9 * cost_per_corner);
   EXPECT_TRUE(test::matrices_near(gradient_per_frame, gradient_per_corner, 1e-9, 0.0));
+}
+
+TEST(CornerResidual, OneFrameIsOneBlockWithTheLossPerCorner) {
+  static_assert(SharedTrajectoryResidual<CornerResidual<SplitPoseModel<4>, DoubleSphereCamera, kCalibration>>);
+  expect_frame_block_equals_corner_blocks<kCalibration>();
+}
+
+TEST(CornerResidual, RollingShutterRowsInOneBlockEachHaveTheirTime) {
+  expect_frame_block_equals_corner_blocks<kRollingShutter>();
 }
 
 // A corner behind the camera is refused (Ceres rejects the step), never a NaN residual.

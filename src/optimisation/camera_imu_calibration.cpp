@@ -6,6 +6,10 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -302,7 +306,10 @@ std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& r
 
 }  // namespace
 
-void posterior_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras) {
+namespace {
+
+/// Σ of T_c_i and τ_c per camera from ceres::Covariance (a sparse QR of the whole Jacobian).
+void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras) {
   ceres::Covariance::Options covariance_options;
   covariance_options.algorithm_type = ceres::SPARSE_QR;
   ceres::Covariance covariance(covariance_options);
@@ -329,6 +336,70 @@ void posterior_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vect
   }
 }
 
+/// The same Σ from the Gauss–Newton information H = JᵀJ at the solution (the robust loss
+/// applied, as ceres::Covariance has it), marginalised over the trajectory: with the blocks
+/// ordered trajectory t, calibration c (T_c_i, τ_c, biases, gravity),
+///   Σ_cc = S⁻¹,   S = H_cc − H_ct·H_tt⁻¹·H_tc   (the Schur complement),
+/// where H_tt is banded (a residual touches K consecutive control points) and its sparse
+/// Cholesky factor is cheap. Equal to the QR's Σ up to round-off, in a fraction of its time.
+void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x,
+                                 std::vector<CalibratedCamera>& cameras) {
+  std::vector<double*> blocks;
+  int tangent = 0;
+  const auto add = [&](double* block) {
+    if (!problem.HasParameterBlock(block) || problem.IsParameterBlockConstant(block)) return -1;
+    blocks.push_back(block);
+    const int offset = tangent;
+    tangent += problem.ParameterBlockTangentSize(block);
+    return offset;
+  };
+  for (auto& X : x.poses) add(X.data());
+  for (auto& R : x.rotations) add(R.data());
+  for (auto& p : x.positions) add(p.data());
+  const int trajectory = tangent;
+  std::vector<int> extrinsics(cameras.size(), -1), time_offset(cameras.size(), -1);
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    extrinsics[c] = add(x.camera_from_imu[c].data());
+    time_offset[c] = add(&x.delta_tau_s[c]);
+  }
+  add(x.gyroscope_bias.data());
+  add(x.accelerometer_bias.data());
+  add(x.gravity.data());
+  const int calibration = tangent - trajectory;
+
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.parameter_blocks = blocks;
+  evaluate.apply_loss_function = true;
+  ceres::CRSMatrix crs;
+  if (!problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &crs)) return;
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> J(
+      crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(crs.values.size()), crs.rows.data(), crs.cols.data(),
+      crs.values.data());
+  const Eigen::SparseMatrix<double> H = (J.transpose() * J).pruned();
+  const Eigen::SparseMatrix<double> H_tt = H.topLeftCorner(trajectory, trajectory);
+  const Eigen::MatrixXd H_tc = H.topRightCorner(trajectory, calibration);
+  const Eigen::MatrixXd H_cc = H.bottomRightCorner(calibration, calibration);
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> H_tt_factor(H_tt);
+  if (H_tt_factor.info() != Eigen::Success) return;  // the trajectory itself is not determined
+  const Eigen::MatrixXd S = H_cc - H_tc.transpose() * H_tt_factor.solve(H_tc);
+  // Rank deficiency (an unobservable calibration direction): an eigenvalue at round-off level.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(S);
+  if (eigen.info() != Eigen::Success || !(eigen.eigenvalues().minCoeff() > 1e-12 * eigen.eigenvalues().maxCoeff())) return;
+  const Eigen::MatrixXd Sigma =
+      eigen.eigenvectors() * eigen.eigenvalues().cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    if (extrinsics[c] >= 0) cameras[c].camera_from_imu_sigma = Sigma.diagonal().segment<6>(extrinsics[c] - trajectory).cwiseSqrt();
+    if (time_offset[c] >= 0) cameras[c].time_offset_sigma_s = std::sqrt(Sigma(time_offset[c] - trajectory, time_offset[c] - trajectory));
+  }
+}
+
+}  // namespace
+
+void posterior_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras,
+                      CovarianceAlgorithm algorithm) {
+  if (algorithm == CovarianceAlgorithm::kCeresSparseQR) ceres_covariance_sigmas(problem, x, cameras);
+  else marginal_information_sigmas(problem, x, cameras);
+}
 
 CalibrationStart initialise_calibration(const CameraImuCalibrationInput& input,
                                         const CameraImuCalibrationOptions& options,

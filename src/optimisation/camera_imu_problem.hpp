@@ -102,7 +102,8 @@ CalibrationStart initialise_calibration(const CameraImuCalibrationInput& input,
 
 /// Step 5: the posterior σ of T_c_i (tangent) and τ_c per camera; left unset where the
 /// covariance is rank-deficient.
-void posterior_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras);
+void posterior_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras,
+                      CovarianceAlgorithm algorithm);
 
 /// After the solve: T_c_i, τ_c, biases, gravity, the spline's interval and the warnings.
 void finish_calibration(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
@@ -332,7 +333,7 @@ void solve_calibration(const CameraImuCalibrationInput& input, const CameraImuCa
   result.solve_time_s = seconds_since(solve_start);
 
   const Clock::time_point covariance_start = Clock::now();
-  if (options.compute_covariance) posterior_sigmas(problem.problem(), x, result.cameras);
+  if (options.compute_covariance) posterior_sigmas(problem.problem(), x, result.cameras, options.covariance_algorithm);
   result.covariance_time_s = seconds_since(covariance_start);
 
   problem.statistics(result);

@@ -23,7 +23,8 @@
 //  4. one Levenberg–Marquardt solve of everything: corner residuals (one batch block per camera
 //     frame, Huber per corner) and gyroscope/accelerometer residuals (one batch block per knot
 //     interval); re-solved (at most kMaxCalibrationSolves times) while τ_c moves frames across knots;
-//  5. T_c_i and τ_c with their posterior σ from ceres::Covariance (SPARSE_QR).
+//  5. T_c_i and τ_c with their posterior σ: the inverse of the Gauss–Newton information of the
+//     calibration blocks marginalised over the trajectory (or ceres::Covariance, SPARSE_QR).
 //
 // Compiled for the split R³ × SO(3) and the joint SE(3) trajectory at order 5 only (the paper's
 // Table 3: K = 5, Δt = 10 ms), one instantiation each, to keep the unit's compile time down; other
@@ -71,6 +72,14 @@ struct CameraImuCalibrationInput {
   double gravity_magnitude = 9.81;  ///< |g| [m/s²], held fixed; its direction is estimated
 };
 
+/// How the posterior σ are computed; both give the same values up to round-off.
+enum class CovarianceAlgorithm {
+  /// The calibration blocks' information marginalised over the trajectory (a Schur complement on
+  /// the banded Gauss–Newton matrix): seconds less than the QR on a one-minute recording.
+  kMarginalInformation,
+  kCeresSparseQR,  ///< ceres::Covariance with SPARSE_QR of the whole Jacobian (the cross-check)
+};
+
 struct CameraImuCalibrationOptions {
   TrajectoryModel model = TrajectoryModel::kSplit;  ///< kSplit or kSE3 (kSO3 has no position)
   int order = kCalibrationOrder;                    ///< only kCalibrationOrder is compiled
@@ -90,6 +99,7 @@ struct CameraImuCalibrationOptions {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   bool compute_covariance = true;  ///< the posterior σ of T_c_i and τ_c
+  CovarianceAlgorithm covariance_algorithm = CovarianceAlgorithm::kMarginalInformation;
   std::function<void(const FitProgress&)> progress;  ///< once per solver iteration
 };
 

@@ -109,9 +109,15 @@ class CornerResidual
 
   template <class T>
   bool operator()(const T* const* p, T* r) const {
+    return residual(this->trajectory_kinematics(p), p, r);
+  }
+  /// r from the trajectory at this corner's time (trajectory_kinematics), which the corners of
+  /// one image share.
+  template <class T>
+  bool residual(const PoseKinematics<T>& k, const T* const* p, T* r) const {
     Eigen::Matrix<T, 2, 1> pixel;
     const Eigen::Matrix<T, 3, 1> p_c =
-        camera_from_imu<T>(p).act(imu_point(this->kinematics(p), world_from_target<T>(p).act(corner_.template cast<T>())));
+        camera_from_imu<T>(p).act(imu_point(k, world_from_target<T>(p).act(corner_.template cast<T>())));
     if (!Camera::project(intrinsics<T>(p), p_c, &pixel)) return false;
     this->weigh(Eigen::Matrix<T, 2, 1>(pixel - measured_.template cast<T>()), r);
     return true;
@@ -120,7 +126,12 @@ class CornerResidual
   using Base::evaluate_with_jacobians;
   bool evaluate_with_jacobians(const typename Base::Segment& segment, const double* const* p, double* r,
                                TangentJacobian<Base>& J) const {
-    const auto kj = this->kinematics_with_jacobians(segment, p);
+    return evaluate_with_jacobians(this->evaluate_trajectory(segment, p), p, r, J);
+  }
+  /// From the trajectory at this corner's time (evaluate_trajectory), which the corners of one
+  /// image share.
+  bool evaluate_with_jacobians(const typename Base::TrajectoryEvaluation& kj, const double* const* p, double* r,
+                               TangentJacobian<Base>& J) const {
     const auto& k = kj.kinematics;
     const SE3d T_ci = camera_from_imu<double>(p);
     const SE3d T_wt = world_from_target<double>(p);
@@ -138,7 +149,8 @@ class CornerResidual
     const Eigen::Matrix3d R_ci = T_ci.rotation().matrix();
     const Eigen::Matrix<double, 2, 3> d_pixel_d_imu_point = d_pixel_d_point * R_ci;
     const Eigen::Vector3d d_imu_point_d_t = -k.body_angular_velocity.cross(p_i) - Rt * k.world_linear_velocity;
-    this->weigh_jacobians(d_pixel_d_imu_point * (SO3d::hat(p_i) * kj.rotation - Rt * kj.position),
+    // (2×3 · 3×3) first: the trajectory's Jacobians are 3 × 3K (split) or 3 × 6K (SE(3)) wide.
+    this->weigh_jacobians((d_pixel_d_imu_point * SO3d::hat(p_i)) * kj.rotation - (d_pixel_d_imu_point * Rt) * kj.position,
                           d_pixel_d_imu_point * d_imu_point_d_t, J);
     const auto& W = this->W_;
     if constexpr (Options.estimate_extrinsics) {

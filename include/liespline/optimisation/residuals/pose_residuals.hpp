@@ -15,6 +15,8 @@
 // J_r⁻¹(e)·∂φ for the orientation, ∂p − R ℓ∧ ∂φ for the position; ∂/∂τ is ∂/∂t, with
 // d/dt (Rᵀṗ, ω) = body twist and d/dt (Rℓ) = R(ω × ℓ).
 
+#include <utility>
+
 #include <Eigen/Core>
 
 #include "liespline/groups/se3.hpp"
@@ -59,6 +61,21 @@ class PoseModelResidual {
   /// segment and sensor (segment_batch.hpp).
   using Segment = typename Model::template Segment<kNeeds>;
   static Segment prepare_segment(const double* const* p) { return Model::template prepare<kNeeds>(p); }
+
+  /// The trajectory and its Jacobians at this residual's time, and that time as u. Residuals that
+  /// take it in their evaluate_with_jacobians (CornerResidual) share it when consecutive samples
+  /// of a batch have the same u (segment_batch.hpp): the corners of one image.
+  using TrajectoryEvaluation = decltype(Model::template kinematics_with_jacobians<kNeeds>(
+      std::declval<const Segment&>(), 0.0, 0.0));
+  double trajectory_u(const double* const* p) const { return derived().evaluation_u(p); }
+  TrajectoryEvaluation evaluate_trajectory(const Segment& segment, const double* const* p) const {
+    return kinematics_with_jacobians(segment, p);
+  }
+  /// The trajectory at this residual's time without Jacobians, for any scalar (shared likewise).
+  template <class T>
+  PoseKinematics<T> trajectory_kinematics(const T* const* p) const {
+    return kinematics(p);
+  }
 
   /// r and J (tangent) from the parameter blocks alone: one measurement per Ceres block.
   bool evaluate_with_jacobians(const double* const* p, double* r, Eigen::Matrix<double, Residuals, Layout::tangent_size>& J) const {

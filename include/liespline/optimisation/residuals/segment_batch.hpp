@@ -9,7 +9,9 @@
 // Per Evaluate the u-independent work is done once — the control points are read, the increments
 // d_j = Log(X_{j−1}⁻¹X_j) and their J_r⁻¹ are formed (R::prepare_segment), and each block's
 // minus Jacobian (cost_functions.hpp) is formed — and per sample only the u-dependent part runs
-// (R::evaluate_with_jacobians from the prepared segment). The Jacobians are written as dense rows
+// (R::evaluate_with_jacobians from the prepared segment); consecutive samples at the same u (the
+// corners of one image: SharedTrajectoryResidual) share the trajectory and its Jacobians as well,
+// evaluated once for all of them. The Jacobians are written as dense rows
 // straight into Ceres' buffers. A 200 Hz IMU on 50 ms knots puts ~10 samples in a block, so
 // Ceres also handles ~10× fewer residual blocks (its per-block bookkeeping and JᵀJ scatter).
 //
@@ -31,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -52,6 +55,19 @@ concept SegmentResidual =
                                       double* out, TangentJacobian<R>& J) {
       { R::prepare_segment(p) } -> std::same_as<typename R::Segment>;
       { r.evaluate_with_jacobians(segment, p, out, J) } -> std::same_as<bool>;
+    };
+
+/// A batchable residual whose trajectory part (the spline and its Jacobians at the residual's u)
+/// can be evaluated once for consecutive samples at the same u: the corners of one image.
+template <class R>
+concept SharedTrajectoryResidual =
+    SegmentResidual<R> && requires(const R& r, const typename R::Segment& segment,
+                                   const typename R::TrajectoryEvaluation& trajectory, const double* const* p,
+                                   double* out, TangentJacobian<R>& J) {
+      { r.trajectory_u(p) } -> std::same_as<double>;
+      { r.evaluate_trajectory(segment, p) } -> std::same_as<typename R::TrajectoryEvaluation>;
+      { r.evaluate_with_jacobians(trajectory, p, out, J) } -> std::same_as<bool>;
+      { r.residual(r.trajectory_kinematics(p), p, out) } -> std::same_as<bool>;
     };
 
 /// The per-sample factor g(s) = √(ρ(s)/s) of a robust loss and its derivative g′(s) (see above),
@@ -84,6 +100,16 @@ struct MinusJacobians;
 template <class... Blocks>
 struct MinusJacobians<BlockLayout<Blocks...>> {
   using type = std::tuple<typename Blocks::MinusJacobian...>;
+};
+
+// What SharedTrajectoryResidual::trajectory_kinematics returns (a placeholder for other residuals).
+template <class R>
+struct SharedTrajectoryValue {
+  using type = int;
+};
+template <SharedTrajectoryResidual R>
+struct SharedTrajectoryValue<R> {
+  using type = decltype(std::declval<const R&>().trajectory_kinematics(std::declval<const double* const*>()));
 };
 
 }  // namespace detail
@@ -120,9 +146,10 @@ class SegmentBatchCostFunction final : public ceres::CostFunction {
         }
       });
       TangentJacobian<Residual> J;
+      SharedTrajectory shared;
       for (std::size_t n = 0; n < samples_.size(); ++n) {
         double* r = residuals + kRows * n;
-        if (!samples_[n].evaluate_with_jacobians(segment, parameters, r, J)) return false;
+        if (!evaluate_sample(samples_[n], segment, parameters, r, J, shared)) return false;
         if (loss_ != nullptr) robustify(r, J);
         Layout::for_each([&]<int b, class G>() {
           if (jacobians[b] == nullptr) return;
@@ -137,10 +164,50 @@ class SegmentBatchCostFunction final : public ceres::CostFunction {
   }
 
  private:
+  // The trajectory evaluation of the last sample and its u, when the residual can share it.
+  struct NoSharing {};
+  struct Sharing {
+    std::optional<typename Residual::TrajectoryEvaluation> trajectory;
+    double u = 0.0;
+  };
+  template <class R>
+  static auto shared_trajectory_type() {
+    if constexpr (SharedTrajectoryResidual<R>) return Sharing{};
+    else return NoSharing{};
+  }
+  using SharedTrajectory = decltype(shared_trajectory_type<Residual>());
+
+  static bool evaluate_sample(const Residual& sample, const typename Residual::Segment& segment,
+                              const double* const* parameters, double* r, TangentJacobian<Residual>& J,
+                              SharedTrajectory& shared) {
+    if constexpr (SharedTrajectoryResidual<Residual>) {
+      // Equal u in one segment: the same kinematics and Jacobians, bit for bit.
+      const double u = sample.trajectory_u(parameters);
+      if (!shared.trajectory || u != shared.u) {
+        shared.trajectory.emplace(sample.evaluate_trajectory(segment, parameters));
+        shared.u = u;
+      }
+      return sample.evaluate_with_jacobians(*shared.trajectory, parameters, r, J);
+    } else {
+      return sample.evaluate_with_jacobians(segment, parameters, r, J);
+    }
+  }
+
   bool evaluate_residuals(const double* const* parameters, double* residuals) const {
+    [[maybe_unused]] std::optional<typename detail::SharedTrajectoryValue<Residual>::type> trajectory;
+    [[maybe_unused]] double trajectory_u = 0.0;
     for (std::size_t n = 0; n < samples_.size(); ++n) {
       double* r = residuals + kRows * n;
-      if (!samples_[n](parameters, r)) return false;
+      if constexpr (SharedTrajectoryResidual<Residual>) {
+        const double u = samples_[n].trajectory_u(parameters);
+        if (!trajectory || u != trajectory_u) {
+          trajectory.emplace(samples_[n].trajectory_kinematics(parameters));
+          trajectory_u = u;
+        }
+        if (!samples_[n].residual(*trajectory, parameters, r)) return false;
+      } else if (!samples_[n](parameters, r)) {
+        return false;
+      }
       if (loss_ != nullptr) {
         Eigen::Map<Eigen::Matrix<double, kRows, 1>> rn(r);
         rn *= robust_scale(*loss_, rn.squaredNorm()).g;

@@ -1,0 +1,264 @@
+// The paper's camera–IMU calibration experiment (Table 3, docs/mathematics.md §5.2) on a simulated
+// recording shaped like TUM-VI's calib-imu1: two 512×512 double-sphere cameras at 20 Hz
+// (tum_vi_like_rig), 51.85 s, a 6×6 AprilGrid (0.088 m tags, spacing 0.3), an IMU at 200 Hz with
+// TUM-VI's BMI160 noise, 0.5 px corners. The spline is of order K = 5 with Δt = 10 ms; one thread;
+// intrinsics fixed; T_c_i, τ_c, gravity and the biases estimated, Huber on the corners.
+//
+// One benchmark iteration is one calibration solve: the library's own problem
+// (src/optimisation/camera_imu_problem.hpp) built and solved from the same start (the
+// initialisation, steps 1–3, runs once, untimed), without the covariance. Names are
+// MODEL/DIFFERENTIATION with MODEL split or se3 and DIFFERENTIATION one of
+//   analytic            our analytic Jacobians, one block per camera frame and per IMU knot
+//                       interval (what calibrate_camera_imu runs)
+//   analytic_per_residual  our analytic Jacobians, one block per corner and per IMU sample
+//   autodiff            ceres::Jet through our O(k) recurrences, with the paper's blocks: one
+//                       per camera frame (the trajectory evaluated once per frame, every
+//                       derivative in one pass, the Huber loss per corner inside) and one
+//                       fixed-size ceres::AutoDiffCostFunction per IMU sample
+//   baseline_autodiff   the same with the trajectory evaluated by the prior work's product rule
+//                       (bench/baseline/baseline_pose_models.hpp)
+// Counters: solve_s (the whole solve_calibration), jacobian_s, linear_solver_s (Ceres' split),
+// iterations, final_cost, and the calibration's difference from split/analytic's: the largest
+// over the cameras of |Δp| [mm], |ΔR| [deg] and |Δτ| [µs], also in units of split/analytic's
+// posterior σ (max_difference_sigma); and the error against the simulated truth, the largest over
+// the cameras (truth_error_mm, _deg, _ms). A configuration whose calibration differs from it by more
+// than 0.1σ in some component fails with SkipWithError.
+// bench/calibration_table.py turns the JSON output into the table of docs/benchmarks.md.
+//
+// Build: cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DLIESPLINE_BUILD_BENCHMARKS=ON
+//        -DLIESPLINE_BUILD_TESTS=OFF [-DLIESPLINE_NATIVE=ON]
+
+#include <benchmark/benchmark.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "baseline/baseline_pose_models.hpp"
+#include "camera_imu_problem.hpp"
+#include "liespline/optimisation/residuals/cost_functions.hpp"
+#include "liespline/optimisation/residuals/segment_batch.hpp"
+#include "liespline/simulation/calibration_simulator.hpp"
+
+namespace liespline::bench {
+namespace {
+
+constexpr int K = kCalibrationOrder;
+using Cameras = CameraModelList<DoubleSphereCamera>;
+
+/// The corners of one frame as one functor for ceres::DynamicAutoDiffCostFunction: the
+/// trajectory evaluated once (the corners share the frame's time), then every corner, each with
+/// the Huber loss applied inside as SegmentBatchCostFunction does (r̂ = √(ρ(s)/s)·r, s = ‖r‖²), so
+/// that cost, gradient and Gauss–Newton matrix are those of the analytic frame block.
+template <class Residual>
+struct FrameFunctor {
+  std::vector<Residual> corners;
+  double huber_scale;  // Ceres' HuberLoss(a): ρ(s) = s for s ≤ a², 2a√s − a² beyond; 0: no loss
+
+  template <class T>
+  bool operator()(const T* const* p, T* r) const {
+    using std::sqrt;
+    const auto trajectory = corners.front().trajectory_kinematics(p);
+    const double b = huber_scale * huber_scale;
+    for (std::size_t n = 0; n < corners.size(); ++n) {
+      T* rn = r + 2 * n;
+      if (!corners[n].residual(trajectory, p, rn)) return false;
+      const T s = rn[0] * rn[0] + rn[1] * rn[1];
+      if (huber_scale > 0.0 && s > T(b)) {
+        const T g = sqrt((T(2.0 * huber_scale) * sqrt(s) - T(b)) / s);
+        rn[0] *= g;
+        rn[1] *= g;
+      }
+    }
+    return true;
+  }
+};
+
+/// ceres::Jet through the residuals' templated operator(), with the blocks the paper's Ceres
+/// variants have: one per camera frame (FrameFunctor, every derivative in one pass) and one per
+/// IMU sample (a fixed-size ceres::AutoDiffCostFunction). The loss must be the problem's Huber.
+struct AutodiffBlocks {
+  double huber_scale;
+
+  template <class Residual>
+  void add(ceres::Problem& problem, const std::vector<Residual>& residuals, const std::vector<double*>& blocks,
+           ceres::LossFunction* loss) const {
+    if constexpr (SharedTrajectoryResidual<Residual>) {
+      for (const Residual& r : residuals) {
+        if (r.location().u != residuals.front().location().u) throw InvalidArgument("a frame's corners at different times");
+      }
+      constexpr int kStride = [] {
+        int sum = 0;
+        for (int size : Residual::Layout::ambient_sizes) sum += size;
+        return sum;
+      }();
+      using Functor = FrameFunctor<Residual>;
+      auto* cost = new ceres::DynamicAutoDiffCostFunction<Functor, kStride>(
+          new Functor{residuals, loss != nullptr ? huber_scale : 0.0});
+      for (int size : Residual::Layout::ambient_sizes) cost->AddParameterBlock(size);
+      cost->SetNumResiduals(static_cast<int>(2 * residuals.size()));
+      problem.AddResidualBlock(cost, nullptr, blocks);
+    } else {
+      for (const Residual& r : residuals) problem.AddResidualBlock(make_autodiff_cost_function(r).release(), loss, blocks);
+    }
+  }
+};
+
+struct Recording {
+  simulation::CalibrationSimulationOptions options;
+  CameraImuCalibrationInput input;
+  CameraImuCalibrationOptions calibration;
+  std::vector<simulation::SimulatedCamera> truth;
+};
+
+const Recording& recording() {
+  static const Recording r = [] {
+    Recording r;
+    r.options.motion.duration_s = 51.85;
+    r.options.camera_rate_hz = 20.0;
+    r.options.pixel_sigma_px = 0.5;
+    r.options.imu.rate_hz = 200.0;
+    // TUM-VI's BMI160 (its published imu_config): densities [·/√Hz] and random walks.
+    r.options.imu.noise = {.gyroscope_noise_density = 0.00016,
+                           .gyroscope_random_walk = 0.000022,
+                           .accelerometer_noise_density = 0.0028,
+                           .accelerometer_random_walk = 0.00086};
+    const auto sim = simulation::simulate_calibration(r.options);
+    const auto& n = r.options.imu.noise;
+    r.input = {sim.frames, r.options.target, {}, sim.imu.measurements,
+               ImuNoise{n.gyroscope_noise_density, n.gyroscope_random_walk, n.accelerometer_noise_density,
+                        n.accelerometer_random_walk, r.options.imu.rate_hz, std::nullopt}};
+    for (const auto& camera : sim.cameras) r.input.cameras.push_back({camera.intrinsics, std::nullopt, std::nullopt});
+    r.truth = sim.cameras;
+    r.calibration.threads = 1;
+    r.calibration.compute_covariance = false;
+    return r;
+  }();
+  return r;
+}
+
+/// Steps 1–3 for a model, once.
+const fitting::CalibrationStart& start(TrajectoryModel model) {
+  static std::map<TrajectoryModel, fitting::CalibrationStart> starts;
+  auto it = starts.find(model);
+  if (it == starts.end()) {
+    CameraImuCalibrationOptions options = recording().calibration;
+    options.model = model;
+    CameraImuCalibrationResult ignored;
+    it = starts.emplace(model, fitting::initialise_calibration(recording().input, options, ignored)).first;
+  }
+  return it->second;
+}
+
+template <class Model, class Costs>
+CameraImuCalibrationResult calibrate(TrajectoryModel model, Costs costs, bool covariance) {
+  CameraImuCalibrationOptions options = recording().calibration;
+  options.model = model;
+  options.compute_covariance = covariance;
+  CameraImuCalibrationResult result;
+  result.cameras.resize(recording().input.cameras.size());
+  fitting::CalibrationStart x = start(model);
+  fitting::solve_calibration<Model, Costs, Cameras>(recording().input, options, x, std::move(costs), result);
+  fitting::finish_calibration(recording().input, options, x.x, result);
+  return result;
+}
+
+/// split/analytic with the posterior σ, the reference of every configuration (untimed).
+const CameraImuCalibrationResult& reference() {
+  static const CameraImuCalibrationResult r =
+      calibrate<SplitPoseModel<K>>(TrajectoryModel::kSplit, fitting::AnalyticBlocks{}, true);
+  return r;
+}
+
+struct Difference {
+  double position_mm = 0.0, rotation_deg = 0.0, time_offset_us = 0.0, sigma = 0.0;
+};
+
+Difference difference(const CameraImuCalibrationResult& result, const CameraImuCalibrationResult& ref) {
+  Difference d;
+  for (std::size_t c = 0; c < ref.cameras.size(); ++c) {
+    const CalibratedCamera &a = result.cameras[c], &b = ref.cameras[c];
+    const Eigen::Matrix<double, 6, 1> e = (b.camera_from_imu.inverse() * a.camera_from_imu).log();
+    d.position_mm = std::max(d.position_mm, 1e3 * (a.camera_from_imu.translation() - b.camera_from_imu.translation()).norm());
+    d.rotation_deg = std::max(d.rotation_deg, e.tail<3>().norm() * 180.0 / std::numbers::pi);
+    d.time_offset_us = std::max(d.time_offset_us, 1e6 * std::abs(a.time_offset_s - b.time_offset_s));
+    if (b.camera_from_imu_sigma && b.time_offset_sigma_s) {
+      d.sigma = std::max(d.sigma, e.cwiseQuotient(*b.camera_from_imu_sigma).cwiseAbs().maxCoeff());
+      d.sigma = std::max(d.sigma, std::abs(a.time_offset_s - b.time_offset_s) / *b.time_offset_sigma_s);
+    }
+  }
+  return d;
+}
+
+template <class Model, class Costs>
+void solve(benchmark::State& state, TrajectoryModel model, Costs costs) {
+  const CameraImuCalibrationResult& ref = reference();
+  CameraImuCalibrationResult result;
+  for (auto _ : state) result = calibrate<Model>(model, costs, false);
+  state.counters["solve_s"] = result.solve_time_s;
+  state.counters["jacobian_s"] = result.jacobian_evaluation_time_s;
+  state.counters["linear_solver_s"] = result.linear_solver_time_s;
+  state.counters["iterations"] = result.iterations;
+  state.counters["solves"] = result.solves;
+  state.counters["final_cost"] = result.final_cost;
+  state.counters["corners"] = double(result.cameras[0].corners + result.cameras[1].corners);
+  const Difference d = difference(result, ref);
+  state.counters["max_difference_mm"] = d.position_mm;
+  state.counters["max_difference_deg"] = d.rotation_deg;
+  state.counters["max_difference_us"] = d.time_offset_us;
+  state.counters["max_difference_sigma"] = d.sigma;
+  // Against the simulated truth (largest over the cameras).
+  double error_mm = 0.0, error_deg = 0.0, error_ms = 0.0;
+  for (std::size_t c = 0; c < result.cameras.size(); ++c) {
+    const SE3d& truth = recording().truth[c].T_c_i;
+    const SE3d& estimate = result.cameras[c].camera_from_imu;
+    error_mm = std::max(error_mm, 1e3 * (estimate.translation() - truth.translation()).norm());
+    error_deg = std::max(error_deg, (estimate.rotation().inverse() * truth.rotation()).log().norm() * 180.0 / std::numbers::pi);
+    error_ms = std::max(error_ms, 1e3 * std::abs(result.cameras[c].time_offset_s -
+                                                 ns_to_seconds(recording().truth[c].time_offset_ns)));
+  }
+  state.counters["truth_error_mm"] = error_mm;
+  state.counters["truth_error_deg"] = error_deg;
+  state.counters["truth_error_ms"] = error_ms;
+  if (!result.converged) state.SkipWithError(("did not converge: " + result.termination).c_str());
+  else if (!(d.sigma <= 0.1)) state.SkipWithError("the calibration differs from split/analytic's by more than 0.1 sigma");
+}
+
+template <template <int> class Model>
+void register_model(const char* name, TrajectoryModel model, auto baseline) {
+  using Baseline = typename decltype(baseline)::template Model<K>;
+  const auto add = [&](const char* differentiation, auto run) {
+    benchmark::RegisterBenchmark((std::string(name) + "/" + differentiation).c_str(), run)
+        ->Iterations(1)
+        ->Unit(benchmark::kSecond)
+        ->UseRealTime();
+  };
+  add("analytic", [model](benchmark::State& s) { solve<Model<K>>(s, model, fitting::AnalyticBlocks{}); });
+  add("analytic_per_residual", [model](benchmark::State& s) {
+    solve<Model<K>>(s, model, fitting::AnalyticBlocks{ResidualBlocks::kPerMeasurement});
+  });
+  const AutodiffBlocks autodiff{CameraImuCalibrationOptions{}.huber_scale};  // recording().calibration's
+  add("autodiff", [model, autodiff](benchmark::State& s) { solve<Model<K>>(s, model, autodiff); });
+  add("baseline_autodiff", [model, autodiff](benchmark::State& s) { solve<Baseline>(s, model, autodiff); });
+}
+
+template <template <int> class M>
+struct BaselineOf {
+  template <int N>
+  using Model = M<N>;
+};
+
+const bool registered = [] {
+  register_model<SplitPoseModel>("split", TrajectoryModel::kSplit, BaselineOf<BaselineSplitPoseModel>{});
+  register_model<SE3PoseModel>("se3", TrajectoryModel::kSE3, BaselineOf<BaselineSE3PoseModel>{});
+  return true;
+}();
+
+}  // namespace
+}  // namespace liespline::bench
+
+BENCHMARK_MAIN();
