@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "liespline/camera/camera_models.hpp"
+#include "liespline/optimisation/residuals/corner_frame.hpp"
 #include "liespline/optimisation/residuals/corner_residual.hpp"
 #include "liespline/optimisation/residuals/segment_batch.hpp"
 #include "test_support/residual_test_helpers.hpp"
@@ -205,6 +206,59 @@ TEST(CornerResidual, OneFrameIsOneBlockWithTheLossPerCorner) {
 
 TEST(CornerResidual, RollingShutterRowsInOneBlockEachHaveTheirTime) {
   expect_frame_block_equals_corner_blocks<kRollingShutter>();
+}
+
+// A frame as one CornerFrameCostFunction of 7 rows: the cost, gradient and Gauss–Newton matrix of
+// one analytic block per corner with Ceres' Huber loss on each (its corrector: √ρ′·J for ρ″ ≤ 0),
+// with some corners beyond the Huber scale and some inside, for both pose models.
+template <class Model>
+void expect_compressed_frame_equals_corner_blocks() {
+  using Scene = CornerScene<Model, DoubleSphereCamera, kCalibration>;
+  using Residual = typename Scene::Residual;
+  std::mt19937 rng(59);
+  const Scene scene(rng, 0.5, 0.3);
+  std::vector<Residual> corners;
+  for (int n = 0; n < 20; ++n) {
+    corners.push_back(scene.corner(rng, Eigen::Vector2d(255, 255) + test::random_vector<Eigen::Vector2d>(rng, 40.0)));
+  }
+  const double huber_scale = 30.0;  // against residuals of up to ~60 (random weights, ~40 px): both sides
+  ceres::HuberLoss huber(huber_scale);
+  const auto normal_equations = [&](bool compressed, ceres::LossFunction* loss) {
+    return test::problem_normal_equations(scene.blocks, [&](ceres::Problem& problem, const std::vector<double*>& pointers) {
+      if (compressed) {
+        problem.AddResidualBlock(new CornerFrameCostFunction<Residual>(corners, loss), nullptr, pointers);
+      } else {
+        for (const Residual& r : corners) problem.AddResidualBlock(make_analytic_cost_function(r).release(), loss, pointers);
+      }
+    });
+  };
+  for (ceres::LossFunction* loss : {static_cast<ceres::LossFunction*>(nullptr), static_cast<ceres::LossFunction*>(&huber)}) {
+    const test::NormalEquations per_corner = normal_equations(false, loss);
+    const test::NormalEquations frame = normal_equations(true, loss);
+    const std::string what = loss ? "Huber" : "no loss";
+    EXPECT_NEAR(frame.cost, per_corner.cost, 1e-12 * per_corner.cost) << what;
+    // Round-off relative to the largest entry: entries that cancel to near zero have no digits to compare.
+    EXPECT_TRUE(test::matrices_near(frame.gradient, per_corner.gradient, 1e-9,
+                                    1e-12 * per_corner.gradient.cwiseAbs().maxCoeff())) << what;
+    EXPECT_TRUE(test::matrices_near(frame.information, per_corner.information, 1e-9,
+                                    1e-12 * per_corner.information.cwiseAbs().maxCoeff())) << what;
+    if (loss) {
+      int beyond = 0;
+      for (const Residual& r : corners) {
+        Eigen::Vector2d e;
+        const auto p = scene.blocks.pointers();
+        r(p.data(), e.data());
+        beyond += e.norm() > huber_scale ? 1 : 0;
+      }
+      EXPECT_GT(beyond, 2);
+      EXPECT_LT(beyond, 18);
+    }
+  }
+}
+
+TEST(CornerResidual, CompressedFrameHasTheNormalEquationsOfItsCorners) {
+  expect_compressed_frame_equals_corner_blocks<SplitPoseModel<4>>();
+  expect_compressed_frame_equals_corner_blocks<SE3PoseModel<5>>();
 }
 
 // A corner behind the camera is refused (Ceres rejects the step), never a NaN residual.

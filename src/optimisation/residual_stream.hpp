@@ -4,7 +4,8 @@
 //
 //   AnalyticBlocks, per segment      one SegmentBatchCostFunction per run of consecutive residuals
 //                                    on the same parameter blocks (all samples of the stream in one
-//                                    knot interval and bias segment), the robust loss inside it
+//                                    knot interval and bias segment), the robust loss inside it; the
+//                                    corners of one camera frame as a CornerFrameCostFunction
 //   AnalyticBlocks, per measurement  one AnalyticCostFunction per residual, the loss through Ceres
 //   AutodiffBlocks                   one DynamicAutoDiffCostFunction per residual, the loss through Ceres
 //
@@ -21,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "liespline/optimisation/fitting/dynamic_autodiff.hpp"
+#include "liespline/optimisation/residuals/corner_frame.hpp"
 #include "liespline/optimisation/residuals/cost_functions.hpp"
 #include "liespline/optimisation/residuals/segment_batch.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
@@ -36,7 +38,11 @@ struct AnalyticBlocks {
   void add(ceres::Problem& problem, const std::vector<Residual>& residuals, const std::vector<double*>& blocks,
            ceres::LossFunction* loss) const {
     if (grouping == ResidualBlocks::kPerSegment) {
-      problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(residuals, loss), nullptr, blocks);
+      if constexpr (CompressibleCornerResidual<Residual>) {
+        problem.AddResidualBlock(new CornerFrameCostFunction<Residual>(residuals, loss), nullptr, blocks);
+      } else {
+        problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(residuals, loss), nullptr, blocks);
+      }
       return;
     }
     for (const Residual& r : residuals) problem.AddResidualBlock(make_analytic_cost_function(r).release(), loss, blocks);

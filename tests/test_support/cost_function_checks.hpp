@@ -112,11 +112,15 @@ inline std::vector<DynamicMatrix> numeric_tangent_jacobians(const ceres::CostFun
   return out;
 }
 
-/// Cost and gradient (tangent space) of a Ceres problem over copies of `blocks`, with their
-/// manifolds, whose residual blocks add(problem, pointers) adds (the losses and cost functions it
-/// passes are not owned by the problem: DO_NOT_TAKE_OWNERSHIP for losses and manifolds).
+/// Cost ½‖r‖², gradient Jᵀr and Gauss–Newton matrix JᵀJ (tangent, dense) of a problem that `add`
+/// fills with residual blocks over copies of `blocks` (with their manifolds), at their values.
+struct NormalEquations {
+  double cost = 0.0;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd information;
+};
 template <class Add>
-std::pair<double, std::vector<double>> problem_cost_and_gradient(const Blocks& blocks, Add&& add) {
+NormalEquations problem_normal_equations(const Blocks& blocks, Add&& add) {
   Blocks copies = blocks;
   ceres::Problem::Options options;
   options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -128,10 +132,27 @@ std::pair<double, std::vector<double>> problem_cost_and_gradient(const Blocks& b
   for (std::size_t b = 0; b < pointers.size(); ++b) {
     problem.SetManifold(pointers[b], const_cast<ceres::Manifold*>(copies.manifolds[b].get()));
   }
-  double cost = 0.0;
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.parameter_blocks = pointers;
+  NormalEquations n;
   std::vector<double> gradient;
-  EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, &gradient, nullptr));
-  return {cost, gradient};
+  ceres::CRSMatrix crs;
+  EXPECT_TRUE(problem.Evaluate(evaluate, &n.cost, nullptr, &gradient, &crs));
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row) {
+    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) J(row, crs.cols[k]) = crs.values[k];
+  }
+  n.gradient = Eigen::Map<const Eigen::VectorXd>(gradient.data(), Eigen::Index(gradient.size()));
+  n.information = J.transpose() * J;
+  return n;
+}
+
+/// Cost and gradient alone (the losses and cost functions `add` passes: losses and manifolds are
+/// not owned by the problem, DO_NOT_TAKE_OWNERSHIP; cost functions are).
+template <class Add>
+std::pair<double, std::vector<double>> problem_cost_and_gradient(const Blocks& blocks, Add&& add) {
+  const NormalEquations n = problem_normal_equations(blocks, add);
+  return {n.cost, std::vector<double>(n.gradient.data(), n.gradient.data() + n.gradient.size())};
 }
 
 /// The autodiff twin an expect_consistent call compares with; kNone checks the analytic

@@ -174,6 +174,25 @@ class CornerResidual
     return true;
   }
 
+  /// For CornerFrameCostFunction (corner_frame.hpp; T_c_i and τ_c estimated, nothing else): the
+  /// weighted residual e and its Jacobian N = W·Π·R_c_i·[𝟙, −p_i∧] with respect to a rigid motion
+  /// ξ = (ρ, φ) of the IMU-frame point, ∂p_i = ρ + φ × p_i, at the trajectory's kinematics k.
+  bool point_motion_jacobian(const PoseKinematics<double>& k, const double* const* p, Eigen::Vector2d& e,
+                             Eigen::Matrix<double, 2, 6>& N) const
+    requires(Options.estimate_extrinsics && Options.estimate_time_offset && !Options.estimate_target_pose &&
+             !Options.estimate_intrinsics && !Options.estimate_line_delay)
+  {
+    const SE3d T_ci = camera_from_imu<double>(p);
+    const Eigen::Vector3d p_i = imu_point(k, world_from_target_.act(corner_));
+    Eigen::Vector2d pixel;
+    Eigen::Matrix<double, 2, 3> d_pixel_d_point;
+    if (!Camera::project(intrinsics_, T_ci.act(p_i), &pixel, &d_pixel_d_point)) return false;
+    e = this->W_ * (pixel - measured_);
+    const Eigen::Matrix<double, 2, 3> D = this->W_ * d_pixel_d_point * T_ci.rotation().matrix();
+    N << D, -D * SO3d::hat(p_i);
+    return true;
+  }
+
   const Eigen::Vector3d& corner() const { return corner_; }
   const Eigen::Vector2d& measured() const { return measured_; }
 

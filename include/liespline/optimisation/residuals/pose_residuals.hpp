@@ -46,6 +46,7 @@ class PoseModelResidual {
   using Layout = ConcatLayouts<Trajectory, ExtraBlocks,
                                OptionalBlocks<Options.estimate_time_offset, BlockLayout<Rn<double, 1>>>>;
   static constexpr int kTrajectoryBlocks = Trajectory::count;
+  static constexpr int kTrajectoryTangent = Trajectory::tangent_size;  ///< the trajectory's tangent columns, first
   static constexpr int kTimeOffsetBlock = Layout::count - 1;  ///< if estimated
 
   const SegmentLocation& location() const { return at_; }
