@@ -221,6 +221,7 @@ struct FrameBlock {
   int camera;
   std::vector<CornerResidual<Model, Camera>> corners;
   std::vector<double*> blocks;
+  const io::CornerFrame* frame = nullptr;  // its corners in the order of `corners`
 };
 
 /// The residuals of the problem, as built for the current τ0 (rebuilt when frames change segment).
@@ -272,11 +273,19 @@ class CalibrationProblem {
   void statistics(CameraImuCalibrationResult& result) const {
     std::vector<double> sum(input_.cameras.size(), 0.0);
     std::vector<std::size_t> components(input_.cameras.size(), 0);
-    for (auto& camera : result.cameras) camera.outliers = 0;
+    for (auto& camera : result.cameras) {
+      camera.outliers = 0;
+      camera.corner_errors.clear();
+    }
     for_each_frame([&](const auto& f) {
-      for (const auto& corner : f.corners) {
+      for (std::size_t n = 0; n < f.corners.size(); ++n) {
+        const auto& corner = f.corners[n];
         Eigen::Vector2d r;
         if (!corner(f.blocks.data(), r.data())) continue;
+        if (options_.keep_corner_errors) {
+          result.cameras[f.camera].corner_errors.push_back(
+              {f.frame->t_ns, f.frame->corners[n].corner_id, corner.measured(), r * options_.pixel_sigma_px});
+        }
         sum[f.camera] += r.squaredNorm() * options_.pixel_sigma_px * options_.pixel_sigma_px;
         components[f.camera] += 2;
         if (r.cwiseAbs().maxCoeff() > kCornerOutlierSigmas) ++result.cameras[f.camera].outliers;
@@ -355,6 +364,7 @@ class CalibrationProblem {
       for (const io::CornerPixel& corner : posed.frame->corners) {
         f.corners.emplace_back(at, input_.target.corner_position(corner.corner_id), corner.pixel, W, fixed);
       }
+      f.frame = posed.frame;
       x_.append_trajectory(at.index, true, true, f.blocks);
       f.blocks.push_back(x_.camera_from_imu[c].data());
       f.blocks.push_back(&x_.delta_tau_s[c]);

@@ -90,11 +90,22 @@ struct CameraImuCalibrationOptions {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   bool compute_covariance = true;  ///< the posterior σ of T_c_i and τ_c
+  /// Keep every corner's error after the solve in CalibratedCamera::corner_errors (for plots; a
+  /// 60 s stereo recording has ~10⁶ corners, so off by default).
+  bool keep_corner_errors = false;
   std::function<void(const FitProgress&)> progress;  ///< once per solver iteration
 };
 
 /// A corner error component beyond this many σ after the solve counts as an outlier.
 inline constexpr double kCornerOutlierSigmas = 3.0;
+
+/// One corner of the solve after it: projected − measured pixel [px] (unweighted, no robust loss).
+struct CornerError {
+  TimeNs t_ns = 0;         ///< the image time stamp, camera clock
+  int corner_id = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  ///< the measured (u, v)
+  Eigen::Vector2d error_px = Eigen::Vector2d::Zero();
+};
 
 struct CalibratedCamera {
   SE3d camera_from_imu;                 ///< T_c_i
@@ -111,6 +122,9 @@ struct CalibratedCamera {
   std::size_t corners = 0;              ///< corners in the solve
   double reprojection_rms_px = 0.0;     ///< √(mean of the squared error components) [px]
   std::size_t outliers = 0;             ///< corners with a component beyond kCornerOutlierSigmas·σ
+  /// With CameraImuCalibrationOptions::keep_corner_errors: every corner of the solve whose
+  /// projection is valid, frame after frame in time order; else empty.
+  std::vector<CornerError> corner_errors;
 };
 
 struct CameraImuCalibrationResult {
