@@ -56,11 +56,10 @@ bool MeasurementFileOptions::any_noise_value() const {
   return false;
 }
 
-void add_measurement_file_options(CLI::App* fit, MeasurementFileOptions& o) {
+void add_imu_reader_options(CLI::App* fit, MeasurementFileOptions& o, const std::string& non_finite_help) {
   fit->add_option_function<std::string>(
          "--non-finite", [&o](const std::string& name) { o.non_finite = *io::non_finite_policy_named(name); },
-         "rows with nan or inf in a pose or IMU file: error, or skip (the rows are left out and counted in the "
-         "report; e.g. motion-capture dropouts)")
+         non_finite_help)
       ->check(CLI::IsMember({"error", "skip"}))
       ->default_str("error");
   fit->add_option_function<std::string>(
@@ -83,6 +82,12 @@ void add_measurement_file_options(CLI::App* fit, MeasurementFileOptions& o) {
                   "[m/s^2], [g]; none: SI)")
       ->delimiter(',')
       ->capture_default_str();
+}
+
+void add_measurement_file_options(CLI::App* fit, MeasurementFileOptions& o) {
+  add_imu_reader_options(fit, o,
+                         "rows with nan or inf in a pose or IMU file: error, or skip (the rows are left out and "
+                         "counted in the report; e.g. motion-capture dropouts)");
   fit->add_option("--imu-noise", o.imu_noise_path,
                   "IMU noise model: EuRoC sensor.yaml or Kalibr imu.yaml (noise densities, random walks, rate_hz or "
                   "update_rate; T_BS's rotation gives the IMU-to-body rotation)");

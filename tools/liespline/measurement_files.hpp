@@ -38,7 +38,10 @@ struct MeasurementFileOptions {
 /// for a member without one.
 std::optional<std::string> imu_noise_option_name(const std::string& member);
 
-/// --non-finite, --imu-format, --imu-csv-*, --imu-noise and the five noise values.
+/// --non-finite (described by `non_finite_help`), --imu-format and --imu-csv-*: how read_imu reads.
+void add_imu_reader_options(CLI::App* app, MeasurementFileOptions& options, const std::string& non_finite_help);
+
+/// add_imu_reader_options, then --imu-noise and the five noise values.
 void add_measurement_file_options(CLI::App* fit, MeasurementFileOptions& options);
 
 /// Usage errors (exit 2): options that need --imu without it, --imu without a complete noise

@@ -39,21 +39,23 @@ std::string last_lines(const std::filesystem::path& path, std::size_t count) {
 
 }  // namespace
 
-std::filesystem::path plot_script_path() {
+std::filesystem::path plot_script_path(const std::string& name) {
   const std::string configured = environment("LIESPLINE_PLOTS_SCRIPT", "");
-  if (!configured.empty()) return configured;
+  if (!configured.empty()) {
+    return name == kDemoPlotScript ? std::filesystem::path(configured) : std::filesystem::path(configured).parent_path() / name;
+  }
   std::error_code error;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
   if (!error) {
-    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "liespline" / "liespline_plots.py";
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "liespline" / name;
     if (std::filesystem::exists(installed, error)) return installed;
   }
-  return LIESPLINE_SOURCE_PLOTS_SCRIPT;
+  return std::filesystem::path(LIESPLINE_SOURCE_PLOTS_SCRIPT).parent_path() / name;
 }
 
-void run_plot_script(const std::filesystem::path& directory) {
+void run_plot_script(const std::filesystem::path& directory, const std::string& script_name) {
   const std::string python = environment("LIESPLINE_PYTHON", "/usr/bin/python3");
-  const std::string script = plot_script_path().string();
+  const std::string script = plot_script_path(script_name).string();
   const std::filesystem::path log = directory / "plots.log";
   std::vector<std::string> arguments = {python, script, directory.string()};
   std::vector<char*> argv;
