@@ -15,6 +15,7 @@ add_executable(liespline
   simulate_command.cpp
   fit_command.cpp
   demo_command.cpp
+  calibrate_command.cpp
   measurement_files.cpp
   simulation_scenario.cpp
   calibration_recording.cpp
@@ -28,5 +29,7 @@ target_link_libraries(liespline PRIVATE liespline::fit liespline::io CLI11::CLI1
 target_compile_definitions(liespline PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}"
   LIESPLINE_SOURCE_PLOTS_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py")
 install(TARGETS liespline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# `demo --plot` finds the figure script beside an installed tool: PREFIX/share/liespline/.
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py DESTINATION ${CMAKE_INSTALL_DATADIR}/liespline)
+# `demo --plot` and `calibrate --plot` find their figure scripts beside an installed tool: PREFIX/share/liespline/.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py
+                 ${PROJECT_SOURCE_DIR}/tools/plots/liespline_calibration_plots.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/liespline)

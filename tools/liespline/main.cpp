@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   liespline::cli::add_simulate_command(app);
   liespline::cli::add_fit_command(app);
   liespline::cli::add_demo_command(app);
+  liespline::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

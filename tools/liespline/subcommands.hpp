@@ -23,4 +23,8 @@ void add_fit_command(CLI::App& app);
 /// `liespline demo [--plot DIR] [--json] [...]`: simulate, fit twice, report
 void add_demo_command(CLI::App& app);
 
+/// `liespline calibrate --target Y --cams Y --imu Y --imu-data CSV --corners CSV --out Y [...]`:
+/// camera–IMU extrinsics and time shifts (Kalibr camchain-imucam.yaml)
+void add_calibrate_command(CLI::App& app);
+
 }  // namespace liespline::cli

@@ -1,0 +1,465 @@
+// `liespline calibrate`: camera–IMU calibration from the files a Kalibr user has (target yaml,
+// camchain.yaml, imu.yaml, the IMU CSV) and detected corners (corners.csv): per camera T_cam_imu
+// and timeshift_cam_imu with their posterior σ, written as Kalibr's camchain-imucam.yaml, with a
+// text report (and optionally JSON and figures).
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "liespline/io/corner_observations.hpp"
+#include "liespline/io/imu_noise.hpp"
+#include "liespline/io/io_errors.hpp"
+#include "liespline/io/kalibr_camchain.hpp"
+#include "liespline/io/kalibr_target.hpp"
+#include "liespline/io/text_parsing.hpp"
+#include "liespline/optimisation/camera_imu_calibration.hpp"
+#include "liespline/optimisation/fit_choice_names.hpp"
+#include "help_format.hpp"
+#include "measurement_files.hpp"
+#include "number_checks.hpp"
+#include "output_paths.hpp"
+#include "output_set.hpp"
+#include "plot_script.hpp"
+#include "sample_csv.hpp"
+#include "subcommands.hpp"
+#include "vector_option.hpp"
+
+namespace liespline::cli {
+namespace {
+
+using json = nlohmann::ordered_json;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+struct CalibrateCommandOptions {
+  std::string target_path, cams_path, imu_noise_path, imu_data_path, corners_path, out_path;
+  std::optional<std::string> report_json_path, plot_dir;
+  MeasurementFileOptions files;  ///< how the IMU CSV is read (--imu-format, --non-finite, --imu-csv-*)
+  /// The library's options: every default shown by --help is this struct's.
+  CameraImuCalibrationOptions calibration;
+  std::string model = std::string(to_name(CameraImuCalibrationOptions{}.model));
+  double knot_spacing_s = ns_to_seconds(CameraImuCalibrationOptions{}.knot_spacing_ns);
+  bool quiet = false;
+};
+
+// The files --plot DIR holds: the tables written here, then the script's figures.
+constexpr const char* kPlotFiles[] = {"calibration_corners.csv", "calibration_report.json", "reprojection_time.png",
+                                      "reprojection_image.png", "imu.png"};
+
+std::vector<OutputPath> output_paths(const CalibrateCommandOptions& o) {
+  std::vector<OutputPath> outputs = {{"--out", o.out_path}};
+  if (o.report_json_path) outputs.push_back({"--report-json", *o.report_json_path});
+  if (o.plot_dir) {
+    outputs.push_back({"--plot", *o.plot_dir, OutputPath::Kind::kDirectory});
+    for (const char* name : kPlotFiles) {
+      outputs.push_back({"--plot", std::filesystem::path(*o.plot_dir) / name, OutputPath::Kind::kFileInNewDirectories});
+    }
+  }
+  return outputs;
+}
+
+std::string fixed(double x, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
+  return buffer;
+}
+
+std::string triple(const Eigen::Vector3d& v, int decimals) {
+  return fixed(v.x(), decimals) + " " + fixed(v.y(), decimals) + " " + fixed(v.z(), decimals);
+}
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json matrix_json(const Eigen::Matrix4d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
+  return rows;
+}
+
+/// SE3 as translation, quaternion (x, y, z, w) and the 4x4 matrix.
+json se3_json(const SE3d& T) {
+  const Eigen::Vector4d q = T.rotation().parameters();
+  return {{"translation", vec(T.translation())},
+          {"quaternion", json::array({q[0], q[1], q[2], q[3]})},
+          {"matrix", matrix_json(T.matrix())}};
+}
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json residual_rms_json(const SensorResidualRms& s) {
+  return {{"sensor", s.sensor},
+          {"unit", s.unit},
+          {"count", s.count},
+          {"rms", vec(s.rms)},
+          {"sigma", vec(s.sigma)},
+          {"normalised_rms", vec(s.normalised_rms)},
+          {"lag1_correlation", vec(s.lag1_correlation)},
+          {"normalised_robust_scale", vec(s.normalised_robust_scale)},
+          {"outlier_fraction", s.outlier_fraction},
+          {"sigma_scale", s.sigma_scale}};
+}
+
+/// The result as JSON, keyed by the result's field names.
+json result_json(const CameraImuCalibrationResult& r) {
+  json cameras = json::array();
+  for (const CalibratedCamera& c : r.cameras) {
+    json sigma = nullptr;
+    if (c.camera_from_imu_sigma) {
+      const Eigen::Matrix<double, 6, 1>& s = *c.camera_from_imu_sigma;
+      sigma = {{"translation", vec(s.head<3>())}, {"rotation", vec(s.tail<3>())}};
+    }
+    cameras.push_back({{"camera_from_imu", se3_json(c.camera_from_imu)},
+                       {"initial_camera_from_imu", se3_json(c.initial_camera_from_imu)},
+                       {"camera_from_imu_sigma", sigma},
+                       {"time_offset_s", c.time_offset_s},
+                       {"initial_time_offset_s", c.initial_time_offset_s},
+                       {"time_offset_sigma_s", optional_number(c.time_offset_sigma_s)},
+                       {"frames", c.frames},
+                       {"frames_used", c.frames_used},
+                       {"frames_rejected", c.frames_rejected},
+                       {"frames_outside", c.frames_outside},
+                       {"corners", c.corners},
+                       {"reprojection_rms_px", c.reprojection_rms_px},
+                       {"outliers", c.outliers}});
+  }
+  json residuals = json::array();
+  for (const SensorResidualRms& s : r.imu_residual_rms) residuals.push_back(residual_rms_json(s));
+  json warnings = json::array();
+  for (const FitWarning& w : r.warnings) warnings.push_back({{"sensor", w.sensor}, {"message", w.message}});
+  return {{"cameras", cameras},
+          {"gyroscope_bias", vec(r.gyroscope_bias)},
+          {"accelerometer_bias", vec(r.accelerometer_bias)},
+          {"gravity", vec(r.gravity)},
+          {"gyroscope_normalised_rms", r.gyroscope_normalised_rms},
+          {"accelerometer_normalised_rms", r.accelerometer_normalised_rms},
+          {"imu_residual_rms", residuals},
+          {"warnings", warnings},
+          {"imu_samples", r.imu_samples},
+          {"t_min_ns", r.t_min_ns},
+          {"t_max_ns", r.t_max_ns},
+          {"dt_ns", r.dt_ns},
+          {"num_control_points", r.num_control_points},
+          {"iterations", r.iterations},
+          {"solves", r.solves},
+          {"initial_cost", r.initial_cost},
+          {"final_cost", r.final_cost},
+          {"termination", r.termination},
+          {"converged", r.converged},
+          {"initialisation_time_s", r.initialisation_time_s},
+          {"solve_time_s", r.solve_time_s},
+          {"covariance_time_s", r.covariance_time_s}};
+}
+
+/// The options the calibration ran with, keyed by CameraImuCalibrationOptions' field names.
+json options_json(const CameraImuCalibrationOptions& o) {
+  return {{"model", std::string(to_name(o.model))},
+          {"order", o.order},
+          {"knot_spacing_ns", o.knot_spacing_ns},
+          {"pixel_sigma_px", o.pixel_sigma_px},
+          {"huber", o.huber},
+          {"huber_scale", o.huber_scale},
+          {"min_frames", o.min_frames},
+          {"max_time_offset_s", o.max_time_offset_s},
+          {"min_excitation_rad_s", o.min_excitation_rad_s},
+          {"threads", o.threads},
+          {"max_iterations", o.max_iterations},
+          {"function_tolerance", o.function_tolerance},
+          {"gradient_tolerance", o.gradient_tolerance},
+          {"parameter_tolerance", o.parameter_tolerance},
+          {"compute_covariance", o.compute_covariance}};
+}
+
+/// "rotation 12.3456 deg about (x, y, z)" of a rotation vector.
+std::string angle_axis_text(const Eigen::Vector3d& phi) {
+  const double angle = phi.norm();
+  if (angle == 0.0) return "0 deg";
+  return fixed(angle * kDeg, 4) + " deg about (" + triple(phi / angle, 6) + ")";
+}
+
+std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibrationResult& r,
+                        std::size_t imu_read, const io::ReadReport& imu_report, std::size_t corner_rows) {
+  std::ostringstream out;
+  out << "input: corners " << o.corners_path << " (" << corner_rows << " corners), imu " << o.imu_data_path << " ("
+      << imu_read << " samples read, " << r.imu_samples << " inside the spline";
+  if (!imu_report.skipped_non_finite_lines.empty()) {
+    out << ", " << imu_report.skipped_non_finite_lines.size() << " rows with nan/inf skipped";
+  }
+  out << "), noise " << o.imu_noise_path << ", cameras " << o.cams_path << ", target " << o.target_path << "\n";
+  out << "model: " << to_name(o.calibration.model) << ", order " << o.calibration.order << ", knot spacing "
+      << r.dt_ns << " ns, " << r.num_control_points << " control points over ["
+      << io::format_time(r.t_min_ns, io::TimeUnit::kSeconds) << ", "
+      << io::format_time(r.t_max_ns, io::TimeUnit::kSeconds) << "] s (IMU clock)\n";
+  for (std::size_t c = 0; c < r.cameras.size(); ++c) {
+    const CalibratedCamera& cam = r.cameras[c];
+    const SE3d& T = cam.camera_from_imu;
+    out << "cam" << c << ":\n"
+        << "  T_cam_imu: rotation " << angle_axis_text(T.rotation().log()) << ", translation [mm] "
+        << triple(1e3 * T.translation(), 3) << "\n";
+    if (cam.camera_from_imu_sigma) {
+      const Eigen::Matrix<double, 6, 1>& s = *cam.camera_from_imu_sigma;
+      out << "  sigma of T_cam_imu (tangent at T_cam_imu * Exp(rho, phi)): rho [mm] "
+          << triple(1e3 * Eigen::Vector3d(s.head<3>()), 4) << ", phi [deg] "
+          << triple(kDeg * Eigen::Vector3d(s.tail<3>()), 5) << "\n";
+    } else {
+      out << "  sigma of T_cam_imu: not available\n";
+    }
+    out << "  timeshift_cam_imu [ms]: " << fixed(1e3 * cam.time_offset_s, 4);
+    if (cam.time_offset_sigma_s) out << " +- " << fixed(1e3 * *cam.time_offset_sigma_s, 4) << " (1 sigma)";
+    out << " (t_imu = t_cam + timeshift)\n"
+        << "  start: rotation " << angle_axis_text(cam.initial_camera_from_imu.rotation().log())
+        << ", translation [mm] " << triple(1e3 * cam.initial_camera_from_imu.translation(), 3)
+        << ", timeshift [ms] " << fixed(1e3 * cam.initial_time_offset_s, 4) << "\n"
+        << "  frames: " << cam.frames << " given, " << cam.frames_used << " used, " << cam.frames_rejected
+        << " rejected (no target pose), " << cam.frames_outside << " outside the spline; " << cam.corners
+        << " corners\n"
+        << "  reprojection rms [px]: " << fixed(cam.reprojection_rms_px, 4) << ", outliers (beyond "
+        << kCornerOutlierSigmas << " sigma): " << cam.outliers << "\n";
+    if (c > 0) {
+      const SE3d T_cn_cnm1 = T * r.cameras[c - 1].camera_from_imu.inverse();
+      out << "  T_cn_cnm1 (cam" << c - 1 << " to cam" << c << "): rotation " << angle_axis_text(T_cn_cnm1.rotation().log())
+          << ", translation [mm] " << triple(1e3 * T_cn_cnm1.translation(), 3) << "\n";
+    }
+  }
+  out << "gyroscope bias [rad/s]: " << triple(r.gyroscope_bias, 6) << "\n"
+      << "accelerometer bias [m/s^2]: " << triple(r.accelerometer_bias, 5) << "\n"
+      << "gravity [m/s^2] (target frame): " << triple(r.gravity, 5) << "\n"
+      << "normalised imu rms: gyroscope " << fixed(r.gyroscope_normalised_rms, 4) << ", accelerometer "
+      << fixed(r.accelerometer_normalised_rms, 4) << "\n";
+  for (const SensorResidualRms& s : r.imu_residual_rms) {
+    out << "rms " << s.sensor << " [" << s.unit << "]: " << s.rms.x() << " " << s.rms.y() << " " << s.rms.z() << " ("
+        << s.count << " measurements)\n";
+    if (s.count == 0) continue;
+    out << "  " << s.sensor << " vs noise (sigma " << s.sigma.x() << " " << s.unit << "): rms/sigma "
+        << s.normalised_rms.x() << " " << s.normalised_rms.y() << " " << s.normalised_rms.z()
+        << ", lag-1 correlation " << s.lag1_correlation.x() << " " << s.lag1_correlation.y() << " "
+        << s.lag1_correlation.z() << ", robust scale " << s.normalised_robust_scale.x() << " "
+        << s.normalised_robust_scale.y() << " " << s.normalised_robust_scale.z() << ", beyond " << kOutlierSigmas
+        << " sigma " << 100.0 * s.outlier_fraction << "%\n";
+  }
+  out << "solver: " << r.iterations << " iterations in " << r.solves << " solve(s), "
+      << (r.converged ? "converged" : "not converged") << " (" << r.termination << ")\n"
+      << "cost: initial " << r.initial_cost << ", final " << r.final_cost << "\n"
+      << "time [s]: initialisation " << fixed(r.initialisation_time_s, 3) << ", solve " << fixed(r.solve_time_s, 3)
+      << ", covariance " << fixed(r.covariance_time_s, 3) << "\n";
+  for (const FitWarning& w : r.warnings) out << "warning: " << w.message << "\n";
+  return out.str();
+}
+
+void write_corner_table(std::ostream& out, const CameraImuCalibrationResult& r) {
+  out << "camera,t_s,corner_id,u,v,error_u,error_v\n";
+  std::string line;
+  for (std::size_t c = 0; c < r.cameras.size(); ++c) {
+    for (const CornerError& e : r.cameras[c].corner_errors) {
+      line = std::to_string(c) + ",";
+      append_number(line, ns_to_seconds(e.t_ns - r.t_min_ns));
+      line += "," + std::to_string(e.corner_id) + ",";
+      append_number(line, e.pixel.x());
+      line += ',';
+      append_number(line, e.pixel.y());
+      line += ',';
+      append_number(line, e.error_px.x());
+      line += ',';
+      append_number(line, e.error_px.y());
+      out << line << "\n";
+    }
+  }
+}
+
+void run_calibrate(CalibrateCommandOptions o) {
+  check_measurement_file_options(o.files, false);  // --imu-csv-* only with --imu-format csv
+  check_output_paths(output_paths(o));             // before the files are read and the solve runs
+  CameraImuCalibrationOptions& options = o.calibration;
+  options.model = from_name<TrajectoryModel>(o.model);
+  options.knot_spacing_ns = seconds_option_to_ns(o.knot_spacing_s, "--knot-spacing");
+  options.keep_corner_errors = o.plot_dir.has_value();
+
+  // Read everything before solving, so a bad file fails fast.
+  const calibration::CalibrationTarget target = io::read_kalibr_target(std::filesystem::path(o.target_path));
+  const io::KalibrCamchain chain = io::read_kalibr_camchain(std::filesystem::path(o.cams_path));
+  const io::ImuNoise noise = io::read_imu_noise(std::filesystem::path(o.imu_noise_path));
+  io::ReadOptions read_options;
+  read_options.non_finite = o.files.non_finite;
+  io::ReadReport imu_report;
+  std::vector<ImuSample> imu = read_imu(o.imu_data_path, o.files, read_options, imu_report);
+  io::CornerObservationLimits limits;
+  limits.corner_count = target.corner_count();
+  limits.camera_count = static_cast<int>(chain.cameras.size());
+  for (const io::KalibrCamera& camera : chain.cameras) {
+    limits.image_sizes.push_back({camera.intrinsics.width, camera.intrinsics.height});
+  }
+  CameraImuCalibrationInput input;
+  input.frames = io::read_corner_observations(std::filesystem::path(o.corners_path), limits);
+  std::size_t corner_rows = 0;
+  for (const io::CornerFrame& frame : input.frames) corner_rows += frame.corners.size();
+  input.target = target;
+  for (const io::KalibrCamera& camera : chain.cameras) input.cameras.push_back({camera.intrinsics, {}, {}});
+  const std::size_t imu_read = imu.size();
+  input.imu = std::move(imu);
+  input.imu_noise = noise;
+
+  if (!o.quiet && ::isatty(STDERR_FILENO) == 1) {
+    options.progress = [](const FitProgress& p) {
+      std::fprintf(stderr, "iteration %3d  cost %.6e  change %+.3e  |gradient| %.3e  %s  %.2f s\n", p.iteration,
+                   p.cost, p.cost_change, p.gradient_max_norm, p.step_accepted ? "accepted" : "rejected",
+                   p.elapsed_s);
+    };
+  }
+  const CameraImuCalibrationResult result = [&] {
+    try {
+      return calibrate_camera_imu(input, options);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string(e.what()) + " (--corners " + o.corners_path + ", --imu-data " +
+                            o.imu_data_path + ")");
+    }
+  }();
+  // A doubtful calibration is still written (exit 0), but never silently, not even with --quiet.
+  for (const FitWarning& w : result.warnings) {
+    std::fprintf(stderr, "liespline calibrate: warning: %s\n", w.message.c_str());
+  }
+
+  // camchain-imucam.yaml, the JSON report and the figures: all of them or none.
+  std::vector<io::CameraImuCalibration> calibrations;
+  for (const CalibratedCamera& c : result.cameras) {
+    calibrations.push_back({c.camera_from_imu, seconds_to_ns(c.time_offset_s)});
+  }
+  json report;
+  report["input"] = {{"target", o.target_path},     {"cams", o.cams_path},
+                     {"imu", o.imu_noise_path},      {"imu_data", o.imu_data_path},
+                     {"corners", o.corners_path},    {"imu_read", imu_read},
+                     {"imu_non_finite_skipped", imu_report.skipped_non_finite_lines.size()},
+                     {"frames_read", input.frames.size()}, {"corners_read", corner_rows}};
+  report["output"] = o.out_path;
+  report["options"] = options_json(options);
+  report["result"] = result_json(result);
+  OutputSet outputs;
+  io::write_kalibr_camchain_imucam(outputs.add(o.out_path), chain, calibrations);
+  if (o.report_json_path) outputs.add(*o.report_json_path) << report.dump(2) << "\n";
+  if (o.plot_dir) {
+    const std::filesystem::path dir(*o.plot_dir);
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) throw io::FileError("--plot: cannot create directory '" + dir.string() + "': " + error.message());
+    OutputSet tables;
+    write_corner_table(tables.add(dir / "calibration_corners.csv"), result);
+    json plot = report;
+    for (std::size_t c = 0; c < chain.cameras.size(); ++c) {
+      plot["result"]["cameras"][c]["resolution"] = {chain.cameras[c].intrinsics.width,
+                                                    chain.cameras[c].intrinsics.height};
+      plot["result"]["cameras"][c]["pixel_sigma_px"] = options.pixel_sigma_px;
+    }
+    tables.add(dir / "calibration_report.json") << plot.dump(2) << "\n";
+    tables.commit();
+    run_plot_script(dir, kCalibrationPlotScript);
+  }
+  outputs.commit();
+  if (o.quiet) return;
+  std::ostringstream text;
+  text << text_report(o, result, imu_read, imu_report, corner_rows) << "wrote " << o.out_path << "\n";
+  if (o.report_json_path) text << "wrote " << *o.report_json_path << "\n";
+  if (o.plot_dir) text << "figures: " << *o.plot_dir << "/{reprojection_time,reprojection_image,imu}.png\n";
+  std::cout << text.str();
+  std::cout.flush();
+  if (!std::cout) throw io::FileError("writing to standard output failed; the report is incomplete");
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto o = std::make_shared<CalibrateCommandOptions>();
+  const CameraImuCalibrationOptions defaults;
+  CLI::App* cal = app.add_subcommand(
+      "calibrate",
+      "Camera-IMU calibration: T_cam_imu and timeshift_cam_imu of every camera, with their posterior sigma, from "
+      "target corners and an IMU recording (Kalibr files in, Kalibr camchain-imucam.yaml out)");
+  cal->add_option("--target", o->target_path, "the calibration target, Kalibr target yaml (aprilgrid or checkerboard)")
+      ->type_name("aprilgrid.yaml")
+      ->required();
+  cal->add_option("--cams", o->cams_path,
+                  "the cameras' intrinsics, Kalibr camchain.yaml (camera_model, intrinsics, distortion_model, "
+                  "distortion_coeffs, resolution); extrinsics in it are not used as start values")
+      ->type_name("camchain.yaml")
+      ->required();
+  cal->add_option("--imu", o->imu_noise_path,
+                  "the IMU noise model, Kalibr imu.yaml (or EuRoC sensor.yaml; its T_BS is not used)")
+      ->type_name("imu.yaml")
+      ->required();
+  cal->add_option("--imu-data", o->imu_data_path, "the IMU measurements (--imu-format; default EuRoC/ASL imu0 CSV)")
+      ->type_name("imu0.csv")
+      ->required();
+  cal->add_option("--corners", o->corners_path,
+                  "detected target corners: CSV 'timestamp_ns,camera,corner_id,u,v' (camera clock, camchain index, "
+                  "Kalibr corner id, pixel with the top-left pixel centre at (0, 0))")
+      ->type_name("corners.csv")
+      ->required();
+  add_imu_reader_options(cal, o->files,
+                         "rows with nan or inf in the IMU file: error, or skip (left out and counted in the report)");
+  cal->add_option("--out", o->out_path,
+                  std::string("the calibration, Kalibr camchain-imucam.yaml (the input chain with T_cam_imu, "
+                              "timeshift_cam_imu and T_cn_cnm1); ") +
+                      kOutputFileHelp)
+      ->type_name("FILE")
+      ->required();
+  cal->add_option("--report-json", o->report_json_path, "also write the report as JSON to FILE (like --out)")
+      ->type_name("FILE");
+  cal->add_option("--plot", o->plot_dir,
+                  "write PNG figures (reprojection errors over time and over the image per camera, IMU residuals "
+                  "and biases) and their data to DIR, drawn by /usr/bin/python3 with matplotlib (created if needed)")
+      ->type_name("DIR");
+  cal->add_option("--model", o->model,
+                  "trajectory: split (R3xSO3, position and rotation splines on shared knots) or se3 (joint SE3 spline)")
+      ->check(CLI::IsMember({"split", "se3"}))
+      ->capture_default_str();
+  cal->add_option("--knot-spacing", o->knot_spacing_s,
+                  "knot spacing of the IMU trajectory (order " + std::to_string(defaults.order) + ") [s]")
+      ->type_name("SECONDS")
+      ->check(seconds_duration())
+      ->capture_default_str();
+  cal->add_option("--pixel-sigma", o->calibration.pixel_sigma_px, "corner noise per pixel axis [px]")
+      ->check(positive_number())
+      ->capture_default_str();
+  add_switch(cal, "--huber", o->calibration.huber, "Huber loss on each corner (off: plain least squares)");
+  cal->add_option("--huber-scale", o->calibration.huber_scale,
+                  "Huber threshold in units of --pixel-sigma (corners beyond it count linearly)")
+      ->check(positive_number())
+      ->capture_default_str();
+  cal->add_option("--max-time-offset", o->calibration.max_time_offset_s,
+                  "bound on |timeshift_cam_imu| of the search and of the solve [s]")
+      ->check(positive_number())
+      ->capture_default_str();
+  cal->add_option("--min-frames", o->calibration.min_frames,
+                  "frames with a target pose every camera needs (fewer: an error)")
+      ->check(integer_in(2, 1'000'000'000))
+      ->capture_default_str();
+  add_switch(cal, "--covariance", o->calibration.compute_covariance,
+             "the posterior sigma of T_cam_imu and timeshift_cam_imu (ceres::Covariance)");
+  cal->add_option("--threads", o->calibration.threads, "Ceres threads")
+      ->check(integer_in(1, 1024))
+      ->capture_default_str();
+  cal->add_option("--max-iterations", o->calibration.max_iterations, "Levenberg-Marquardt iterations (per solve)")
+      ->check(integer_in(1, 1'000'000))
+      ->capture_default_str();
+  cal->add_flag("--quiet", o->quiet, "no progress lines and no text report (errors and warnings are still printed)");
+  cal->footer(
+      "Conventions (Kalibr's): T_cam_imu maps IMU-frame points into the camera frame; timeshift_cam_imu is\n"
+      "t_imu = t_cam + timeshift_cam_imu [s]; T_cn_cnm1 maps camera n-1's frame into camera n's. The world is\n"
+      "the target frame; gravity is estimated (|g| = 9.81 m/s^2), with constant gyroscope and accelerometer\n"
+      "biases; intrinsics are held fixed. In the JSON report quaternions are x, y, z, w and every transform\n"
+      "is given as translation, quaternion and 4x4 matrix; sigma of T_cam_imu is of its tangent (rho [m],\n"
+      "phi [rad]) at T_cam_imu * Exp(rho, phi). A progress line per solver iteration goes to stderr when it\n"
+      "is a terminal (not with --quiet); warnings go to stderr always.");
+  cal->callback([o] { run_calibrate(*o); });
+}
+
+}  // namespace liespline::cli
