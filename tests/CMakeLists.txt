@@ -149,7 +149,10 @@ if(TARGET liespline)
   liespline_add_cli_test(test_cli_demo)
   liespline_add_cli_test(test_cli_readers)
   liespline_add_cli_test(test_cli_outputs liespline::fit)  # FitOptions{}: the defaults --help must show
+  # simulate --calibration, then calibrate: the truth within the posterior sigma, the outputs, bad input.
+  liespline_add_cli_test(test_cli_calibrate liespline::fit)  # CameraImuCalibrationOptions{}: --help's defaults
   liespline_short_fits_in_slow_builds(test_cli_demo)
+  liespline_short_fits_in_slow_builds(test_cli_calibrate)
 endif()
 
 # examples/cmake_consumer builds against the installed package (cmake --install to a fresh prefix).
