@@ -290,13 +290,21 @@ TEST_F(Calibrate, PlotsDrawTheCornerErrorsOfTheResult) {
   EXPECT_NE(calibrate_.out.find("figures: " + plots.string()), std::string::npos) << calibrate_.out;
 }
 
-// When the figures cannot be drawn (after the solve), none of the outputs is written.
-TEST_F(Calibrate, FailedPlotsWriteNothing) {
+// One more solve for two checks: a corner sigma 5x below the corners' 0.5 px gives the result a
+// warning per camera, printed on stderr with --quiet too; and when the figures cannot be drawn
+// (after the solve), none of the outputs is written.
+TEST_F(Calibrate, WarningsWithQuietAndFailedPlotsWriteNothing) {
   const fs::path out = dir_ / "out.yaml", report = dir_ / "report.json";
   ::setenv("LIESPLINE_PYTHON", "/nonexistent/python3", 1);
-  const test::ToolRun r = run(inputs(rec_) + " --quiet --out " + quoted(out) + " --report-json " + quoted(report) +
-                              " --plot " + quoted(dir_ / "plots"));
+  const test::ToolRun r = run(inputs(rec_) + " --pixel-sigma 0.1 --quiet --out " + quoted(out) + " --report-json " +
+                              quoted(report) + " --plot " + quoted(dir_ / "plots"));
   ::unsetenv("LIESPLINE_PYTHON");
+  for (const char* camera : {"camera 0", "camera 1"}) {
+    EXPECT_NE(r.err.find(std::string("liespline calibrate: warning: ") + camera + ": reprojection RMS "),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("cannot draw the figures"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));

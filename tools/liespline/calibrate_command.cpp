@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,8 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -277,6 +280,25 @@ void write_corner_table(std::ostream& out, const CameraImuCalibrationResult& r) 
   }
 }
 
+// The CLI option behind a CameraImuCalibrationOptions field, for the library's InvalidFitOption
+// messages (the tool's validators catch most values before the library sees them).
+std::string cli_option_name(const std::string& option_path) {
+  static const std::array<std::pair<std::string_view, std::string_view>, 8> kOptions = {{
+      {"model", "--model"},
+      {"knot_spacing_ns", "--knot-spacing"},
+      {"pixel_sigma_px", "--pixel-sigma"},
+      {"huber_scale", "--huber-scale"},
+      {"min_frames", "--min-frames"},
+      {"max_time_offset_s", "--max-time-offset"},
+      {"threads", "--threads"},
+      {"max_iterations", "--max-iterations"},
+  }};
+  for (const auto& [path, option] : kOptions) {
+    if (option_path == path) return std::string(option);
+  }
+  return "the calibration setting " + option_path;  // not settable from the command line
+}
+
 void run_calibrate(CalibrateCommandOptions o) {
   check_measurement_file_options(o.files, false);  // --imu-csv-* only with --imu-format csv
   check_output_paths(output_paths(o));             // before the files are read and the solve runs
@@ -319,6 +341,8 @@ void run_calibrate(CalibrateCommandOptions o) {
   const CameraImuCalibrationResult result = [&] {
     try {
       return calibrate_camera_imu(input, options);
+    } catch (const InvalidFitOption& e) {
+      throw InvalidArgument(e.message(cli_option_name));
     } catch (const InvalidArgument& e) {
       throw InvalidArgument(std::string(e.what()) + " (--corners " + o.corners_path + ", --imu-data " +
                             o.imu_data_path + ")");
