@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstdint>
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -52,9 +53,10 @@ class Runner : public test::CliTest {
 
 bool matplotlib_available() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0; }
 
-class Calibrate : public test::CliTest {
+class CliCalibrate : public test::CliTest {
  protected:
-  /// One recording and one calibration for the whole suite (each solve takes seconds).
+  /// One recording for the suite. ctest runs every case in a process of its own (gtest_discover_tests),
+  /// so the calibration itself runs once, in EndToEnd, which makes all of its checks on it.
   static void SetUpTestSuite() {
     shared_ = fs::path(::testing::TempDir()) / "liespline_cli_calibrate_shared";
     fs::remove_all(shared_);
@@ -74,10 +76,6 @@ class Calibrate : public test::CliTest {
       std::ofstream out(rec_ / "corners.csv");
       io::write_corner_observations(out, frames);
     }
-    plots_ = matplotlib_available();
-    calibrate_ = runner.run(inputs(rec_) + " --out " + quoted(shared_ / "camchain-imucam.yaml") + " --report-json " +
-                            quoted(shared_ / "report.json") +
-                            (plots_ ? " --plot " + quoted(shared_ / "plots") : std::string()));
   }
   static void TearDownTestSuite() { fs::remove_all(shared_); }
 
@@ -110,6 +108,13 @@ class Calibrate : public test::CliTest {
     return r.err;
   }
 
+  // The checks of EndToEnd, on calibrate_'s outputs in shared_.
+  void recovers_the_truth_within_its_posterior_sigma() const;
+  void yaml_keeps_the_input_chain_and_adds_the_extrinsics() const;
+  void json_report_has_the_result_as_typed_numbers() const;
+  void text_report_and_warnings() const;
+  void plots_draw_the_corner_errors_of_the_result() const;
+
   static inline fs::path shared_, rec_;
   static inline test::ToolRun simulate_, calibrate_;
   static inline bool plots_ = false;
@@ -117,8 +122,7 @@ class Calibrate : public test::CliTest {
 
 // ---- the calibration recovers the truth ----
 
-TEST_F(Calibrate, RecoversTheTruthWithinItsPosteriorSigma) {
-  ASSERT_EQ(calibrate_.status, 0) << calibrate_.err;
+void CliCalibrate::recovers_the_truth_within_its_posterior_sigma() const {
   const io::KalibrCamchain truth = io::read_kalibr_camchain(rec_ / "truth-camchain-imucam.yaml");
   const io::KalibrCamchain ours = io::read_kalibr_camchain(shared_ / "camchain-imucam.yaml");
   const nlohmann::json report = nlohmann::json::parse(read_text(shared_ / "report.json"));
@@ -160,8 +164,7 @@ TEST_F(Calibrate, RecoversTheTruthWithinItsPosteriorSigma) {
   EXPECT_TRUE(report["result"]["converged"].get<bool>()) << report["result"]["termination"];
 }
 
-TEST_F(Calibrate, YamlKeepsTheInputChainAndAddsTheExtrinsics) {
-  ASSERT_EQ(calibrate_.status, 0) << calibrate_.err;
+void CliCalibrate::yaml_keeps_the_input_chain_and_adds_the_extrinsics() const {
   const io::KalibrCamchain input = io::read_kalibr_camchain(rec_ / "camchain.yaml");
   const io::KalibrCamchain ours = io::read_kalibr_camchain(shared_ / "camchain-imucam.yaml");
   ASSERT_EQ(ours.cameras.size(), input.cameras.size());
@@ -179,8 +182,7 @@ TEST_F(Calibrate, YamlKeepsTheInputChainAndAddsTheExtrinsics) {
   EXPECT_LT((ours.cameras[1].T_cn_cnm1->matrix - expected.matrix()).cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST_F(Calibrate, JsonReportHasTheResultAsTypedNumbers) {
-  ASSERT_EQ(calibrate_.status, 0) << calibrate_.err;
+void CliCalibrate::json_report_has_the_result_as_typed_numbers() const {
   const nlohmann::json report = nlohmann::json::parse(read_text(shared_ / "report.json"));
   const io::KalibrCamchain ours = io::read_kalibr_camchain(shared_ / "camchain-imucam.yaml");
   const nlohmann::json& result = report["result"];
@@ -230,8 +232,7 @@ TEST_F(Calibrate, JsonReportHasTheResultAsTypedNumbers) {
   }
 }
 
-TEST_F(Calibrate, TextReportAndWarnings) {
-  ASSERT_EQ(calibrate_.status, 0) << calibrate_.err;
+void CliCalibrate::text_report_and_warnings() const {
   const std::string& out = calibrate_.out;
   for (const char* line : {"cam0:\n", "cam1:\n", "  T_cam_imu: rotation ", "sigma of T_cam_imu (tangent",
                            "timeshift_cam_imu [ms]: ", " (1 sigma)", "reprojection rms [px]: ", "frames: ",
@@ -256,9 +257,11 @@ TEST_F(Calibrate, TextReportAndWarnings) {
   EXPECT_EQ(calibrate_.err.find("iteration "), std::string::npos) << calibrate_.err;
 }
 
-TEST_F(Calibrate, PlotsDrawTheCornerErrorsOfTheResult) {
-  if (!plots_) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib (apt-get install python3-matplotlib)";
-  ASSERT_EQ(calibrate_.status, 0) << calibrate_.err;
+void CliCalibrate::plots_draw_the_corner_errors_of_the_result() const {
+  if (!plots_) {
+    std::cout << "figures not checked: /usr/bin/python3 cannot import matplotlib (apt-get install python3-matplotlib)\n";
+    return;
+  }
   const fs::path plots = shared_ / "plots";
   for (const char* name : {"reprojection_time.png", "reprojection_image.png", "imu.png"}) {
     const std::string png = read_text(plots / name);
@@ -290,10 +293,39 @@ TEST_F(Calibrate, PlotsDrawTheCornerErrorsOfTheResult) {
   EXPECT_NE(calibrate_.out.find("figures: " + plots.string()), std::string::npos) << calibrate_.out;
 }
 
+
+// One calibration of the simulated stereo recording, with every output; each check on it in turn.
+TEST_F(CliCalibrate, EndToEnd) {
+  plots_ = matplotlib_available();
+  calibrate_ = run(inputs(rec_) + " --out " + quoted(shared_ / "camchain-imucam.yaml") + " --report-json " +
+                   quoted(shared_ / "report.json") + (plots_ ? " --plot " + quoted(shared_ / "plots") : std::string()));
+  ASSERT_EQ(calibrate_.status, 0) << calibrate_.err;
+  {
+    SCOPED_TRACE("recovers the truth within its posterior sigma");
+    recovers_the_truth_within_its_posterior_sigma();
+  }
+  {
+    SCOPED_TRACE("the yaml keeps the input chain and adds the extrinsics");
+    yaml_keeps_the_input_chain_and_adds_the_extrinsics();
+  }
+  {
+    SCOPED_TRACE("the JSON report has the result as typed numbers");
+    json_report_has_the_result_as_typed_numbers();
+  }
+  {
+    SCOPED_TRACE("text report and warnings");
+    text_report_and_warnings();
+  }
+  {
+    SCOPED_TRACE("the figures and the corner errors");
+    plots_draw_the_corner_errors_of_the_result();
+  }
+}
+
 // One more solve for two checks: a corner sigma 5x below the corners' 0.5 px gives the result a
 // warning per camera, printed on stderr with --quiet too; and when the figures cannot be drawn
 // (after the solve), none of the outputs is written.
-TEST_F(Calibrate, WarningsWithQuietAndFailedPlotsWriteNothing) {
+TEST_F(CliCalibrate, WarningsWithQuietAndFailedPlotsWriteNothing) {
   const fs::path out = dir_ / "out.yaml", report = dir_ / "report.json";
   ::setenv("LIESPLINE_PYTHON", "/nonexistent/python3", 1);
   const test::ToolRun r = run(inputs(rec_) + " --pixel-sigma 0.1 --quiet --out " + quoted(out) + " --report-json " +
@@ -327,7 +359,7 @@ double shown_number(const std::string& help, const std::string& option) {
 
 std::string on_off(bool value) { return value ? "on" : "off"; }
 
-TEST_F(Calibrate, HelpShowsTheLibrarysDefaults) {
+TEST_F(CliCalibrate, HelpShowsTheLibrarysDefaults) {
   const test::ToolRun r = run("calibrate --help");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string& help = r.out;
@@ -351,7 +383,7 @@ TEST_F(Calibrate, HelpShowsTheLibrarysDefaults) {
   }
 }
 
-TEST_F(Calibrate, MissingRequiredOptionIsAUsageError) {
+TEST_F(CliCalibrate, MissingRequiredOptionIsAUsageError) {
   const test::ToolRun r = run("calibrate --target a.yaml --cams b.yaml --imu c.yaml --imu-data d.csv --out e.yaml");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--corners"), std::string::npos) << r.err;
@@ -373,7 +405,7 @@ int line_of(const std::string& text, const std::string& what) {
   return at == std::string::npos ? -1 : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
 }
 
-TEST_F(Calibrate, CamchainWithAMissingKey) {
+TEST_F(CliCalibrate, CamchainWithAMissingKey) {
   const fs::path rec = copy_recording();
   const std::string chain = read_text(rec / "camchain.yaml");
   const std::size_t cam1 = chain.find("cam1:");
@@ -389,7 +421,7 @@ TEST_F(Calibrate, CamchainWithAMissingKey) {
   EXPECT_NE(err.find("cam1"), std::string::npos) << err;
 }
 
-TEST_F(Calibrate, CamchainWithAnUnknownCameraModel) {
+TEST_F(CliCalibrate, CamchainWithAnUnknownCameraModel) {
   const fs::path rec = copy_recording();
   const std::string chain = read_text(rec / "camchain.yaml");
   const std::string broken = replaced(chain, "camera_model: ds", "camera_model: fisheye");
@@ -402,7 +434,7 @@ TEST_F(Calibrate, CamchainWithAnUnknownCameraModel) {
   EXPECT_NE(err.find("pinhole"), std::string::npos) << err;  // the valid models are listed
 }
 
-TEST_F(Calibrate, CamchainWithTheWrongNumberOfDistortionCoefficients) {
+TEST_F(CliCalibrate, CamchainWithTheWrongNumberOfDistortionCoefficients) {
   const fs::path rec = copy_recording();
   const std::string chain = read_text(rec / "camchain.yaml");
   const std::string broken = replaced(chain, "distortion_coeffs: []", "distortion_coeffs: [0.1, 0.2]");
@@ -427,7 +459,7 @@ fs::path corners_with_row(const fs::path& rec, const std::string& corner_id, con
   return rec / "spoiled.csv";
 }
 
-TEST_F(Calibrate, CornerIdOffTheTarget) {
+TEST_F(CliCalibrate, CornerIdOffTheTarget) {
   const fs::path rec = copy_recording();
   int line = 0;
   const fs::path corners = corners_with_row(rec, "144", "100", "100", &line);  // 6x6 AprilGrid: ids 0..143
@@ -437,7 +469,7 @@ TEST_F(Calibrate, CornerIdOffTheTarget) {
   EXPECT_NE(err.find("143"), std::string::npos) << err;
 }
 
-TEST_F(Calibrate, CornerOutsideTheImage) {
+TEST_F(CliCalibrate, CornerOutsideTheImage) {
   const fs::path rec = copy_recording();
   int line = 0;
   const fs::path corners = corners_with_row(rec, "143", "512.25", "100", &line);  // 512 px wide: u <= 511.5
@@ -447,7 +479,7 @@ TEST_F(Calibrate, CornerOutsideTheImage) {
   EXPECT_NE(err.find("511.5"), std::string::npos) << err;  // the valid range
 }
 
-TEST_F(Calibrate, CameraWithTooFewFrames) {
+TEST_F(CliCalibrate, CameraWithTooFewFrames) {
   const fs::path rec = copy_recording();
   std::vector<io::CornerFrame> frames = io::read_corner_observations(rec / "corners.csv");
   int kept = 0;
@@ -462,7 +494,7 @@ TEST_F(Calibrate, CameraWithTooFewFrames) {
   EXPECT_NE(err.find((rec / "few.csv").string()), std::string::npos) << err;
 }
 
-TEST_F(Calibrate, ImuThatDoesNotCoverTheFrames) {
+TEST_F(CliCalibrate, ImuThatDoesNotCoverTheFrames) {
   const fs::path rec = copy_recording();
   const std::vector<std::string> lines = split(read_text(rec / "imu0.csv"), '\n');
   std::string text;
@@ -473,13 +505,13 @@ TEST_F(Calibrate, ImuThatDoesNotCoverTheFrames) {
   EXPECT_NE(err.find((rec / "short_imu.csv").string()), std::string::npos) << err;
 }
 
-TEST_F(Calibrate, MissingInputFileIsNamed) {
+TEST_F(CliCalibrate, MissingInputFileIsNamed) {
   const std::string err = refused(inputs(rec_, "no-such-corners.csv"));
   EXPECT_NE(err.find("no-such-corners.csv"), std::string::npos) << err;
 }
 
 // Output paths are checked before anything is read: the inputs here do not even exist.
-TEST_F(Calibrate, UnwritableOutputsFailBeforeTheWork) {
+TEST_F(CliCalibrate, UnwritableOutputsFailBeforeTheWork) {
   const std::string missing_inputs =
       "calibrate --target none.yaml --cams none.yaml --imu none.yaml --imu-data none.csv --corners none.csv --quiet";
   struct Case {
