@@ -14,7 +14,8 @@ reads the files the calibration wrote into DIR and writes, next to them:
                             and accelerometer RMS, and the estimated biases
 
 Input files:
-    calibration_corners.csv  camera, t_s (seconds since the spline's start, camera clock), corner_id,
+    calibration_corners.csv  camera, t_s (the image time stamp, camera clock, minus the spline's start
+                             t_min_ns, IMU clock: seconds, off the IMU time by timeshift_cam_imu), corner_id,
                              u, v (measured pixel), error_u, error_v (projected - measured, px)
     calibration_report.json  the --report-json report; each camera also has resolution [w, h] and
                              pixel_sigma_px
