@@ -32,14 +32,17 @@ using test::read_text;
 using test::split;
 using test::write_text;
 
-// Sanitizer and Debug builds (LIESPLINE_SHORT_FITS) run ~20x slower: a 3.5 s recording with every
-// fourth corner id (three columns of every row), as test_camera_imu_calibration does; the
-// checks are the same. Release: 6 s with every corner.
+// Sanitizer and Debug builds (LIESPLINE_SHORT_FITS) run far slower: a 3.5 s recording with every
+// fourth corner id (three columns of every row), as test_camera_imu_calibration does, and the
+// cameras at 10 Hz; the checks are the same. (At 20 Hz, EndToEnd took 283 s under ASan+UBSan at
+// -O0 on the shared 2-core machine.) Release: 6 s at 20 Hz with every corner.
 #ifdef LIESPLINE_SHORT_FITS
 constexpr const char* kDuration = "3.5";
+constexpr const char* kCameraRate = "10";
 constexpr int kCornerStride = 4;
 #else
 constexpr const char* kDuration = "6";
+constexpr const char* kCameraRate = "20";
 constexpr int kCornerStride = 1;
 #endif
 
@@ -64,8 +67,8 @@ class CliCalibrate : public test::CliTest {
     Runner runner;
     runner.use(shared_);
     rec_ = shared_ / "rec";
-    simulate_ = runner.run(std::string("simulate --calibration --duration ") + kDuration + " --seed 3 --out-dir " +
-                           quoted(rec_));
+    simulate_ = runner.run(std::string("simulate --calibration --duration ") + kDuration + " --camera-rate " +
+                           kCameraRate + " --seed 3 --out-dir " + quoted(rec_));
     if (simulate_.status != 0) return;
     if (kCornerStride > 1) {
       std::vector<io::CornerFrame> frames = io::read_corner_observations(rec_ / "corners.csv");
@@ -322,13 +325,13 @@ TEST_F(CliCalibrate, EndToEnd) {
   }
 }
 
-// One more solve for two checks: a corner sigma 5x below the corners' 0.5 px gives the result a
-// warning per camera, printed on stderr with --quiet too; and when the figures cannot be drawn
-// (after the solve), none of the outputs is written.
+// One more solve (without the covariance) for two checks: a corner sigma 5x below the corners'
+// 0.5 px gives the result a warning per camera, printed on stderr with --quiet too; and when the
+// figures cannot be drawn (after the solve), none of the outputs is written.
 TEST_F(CliCalibrate, WarningsWithQuietAndFailedPlotsWriteNothing) {
   const fs::path out = dir_ / "out.yaml", report = dir_ / "report.json";
   ::setenv("LIESPLINE_PYTHON", "/nonexistent/python3", 1);
-  const test::ToolRun r = run(inputs(rec_) + " --pixel-sigma 0.1 --quiet --out " + quoted(out) + " --report-json " +
+  const test::ToolRun r = run(inputs(rec_) + " --pixel-sigma 0.1 --no-covariance --quiet --out " + quoted(out) + " --report-json " +
                               quoted(report) + " --plot " + quoted(dir_ / "plots"));
   ::unsetenv("LIESPLINE_PYTHON");
   for (const char* camera : {"camera 0", "camera 1"}) {
