@@ -181,7 +181,10 @@ json options_json(const CameraImuCalibrationOptions& o) {
           {"function_tolerance", o.function_tolerance},
           {"gradient_tolerance", o.gradient_tolerance},
           {"parameter_tolerance", o.parameter_tolerance},
-          {"compute_covariance", o.compute_covariance}};
+          {"compute_covariance", o.compute_covariance},
+          {"covariance_algorithm", o.covariance_algorithm == CovarianceAlgorithm::kCeresSparseQR
+                                       ? "ceres_sparse_qr"
+                                       : "marginal_information"}};
 }
 
 /// "rotation 12.3456 deg about (x, y, z)" of a rotation vector.
