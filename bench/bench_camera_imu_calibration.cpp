@@ -2,14 +2,16 @@
 // recording shaped like TUM-VI's calib-imu1: two 512×512 double-sphere cameras at 20 Hz
 // (tum_vi_like_rig), 51.85 s, a 6×6 AprilGrid (0.088 m tags, spacing 0.3), an IMU at 200 Hz with
 // TUM-VI's BMI160 noise, 0.5 px corners. The spline is of order K = 5 with Δt = 10 ms; one thread;
-// intrinsics fixed; T_c_i, τ_c, gravity and the biases estimated, Huber on the corners.
+// intrinsics fixed; T_c_i, τ_c, gravity and the biases estimated.
 //
 // One benchmark iteration is one calibration solve: the library's own problem
 // (src/optimisation/camera_imu_problem.hpp) built and solved from the same start (the
 // initialisation, steps 1–3, runs once, untimed), without the covariance. Names are
 // MODEL/DIFFERENTIATION with MODEL split or se3 and DIFFERENTIATION one of
-//   analytic            our analytic Jacobians, one block per camera frame and per IMU knot
-//                       interval (what calibrate_camera_imu runs)
+//   analytic            our analytic Jacobians, one block per camera frame (CornerFrameCostFunction)
+//                       and per IMU knot interval (what calibrate_camera_imu runs)
+//   analytic_huber      the same with the library's default Huber loss per corner (every other
+//                       configuration runs without a loss, as the paper's Ceres variants do)
 //   analytic_per_residual  our analytic Jacobians, one block per corner and per IMU sample
 //   autodiff            ceres::Jet through our O(k) recurrences, with the paper's blocks: one
 //                       per camera frame (the trajectory evaluated once per frame, every
@@ -136,6 +138,10 @@ const Recording& recording() {
     r.truth = sim.cameras;
     r.calibration.threads = 1;
     r.calibration.compute_covariance = false;
+    // The paper's Ceres variants have no robust loss; without one every configuration takes the
+    // same Gauss–Newton steps, so the times differ by the differentiation alone. split/analytic_huber
+    // is the library's default (Huber per corner) for reference.
+    r.calibration.huber = false;
     return r;
   }();
   return r;
@@ -155,10 +161,11 @@ const fitting::CalibrationStart& start(TrajectoryModel model) {
 }
 
 template <class Model, class Costs>
-CameraImuCalibrationResult calibrate(TrajectoryModel model, Costs costs, bool covariance) {
+CameraImuCalibrationResult calibrate(TrajectoryModel model, Costs costs, bool covariance, bool huber = false) {
   CameraImuCalibrationOptions options = recording().calibration;
   options.model = model;
   options.compute_covariance = covariance;
+  options.huber = huber;
   CameraImuCalibrationResult result;
   result.cameras.resize(recording().input.cameras.size());
   fitting::CalibrationStart x = start(model);
@@ -195,10 +202,10 @@ Difference difference(const CameraImuCalibrationResult& result, const CameraImuC
 }
 
 template <class Model, class Costs>
-void solve(benchmark::State& state, TrajectoryModel model, Costs costs) {
+void solve(benchmark::State& state, TrajectoryModel model, Costs costs, bool huber = false) {
   const CameraImuCalibrationResult& ref = reference();
   CameraImuCalibrationResult result;
-  for (auto _ : state) result = calibrate<Model>(model, costs, false);
+  for (auto _ : state) result = calibrate<Model>(model, costs, false, huber);
   state.counters["solve_s"] = result.solve_time_s;
   state.counters["jacobian_s"] = result.jacobian_evaluation_time_s;
   state.counters["linear_solver_s"] = result.linear_solver_time_s;
@@ -238,6 +245,7 @@ void register_model(const char* name, TrajectoryModel model, auto baseline) {
         ->UseRealTime();
   };
   add("analytic", [model](benchmark::State& s) { solve<Model<K>>(s, model, fitting::AnalyticBlocks{}); });
+  add("analytic_huber", [model](benchmark::State& s) { solve<Model<K>>(s, model, fitting::AnalyticBlocks{}, true); });
   add("analytic_per_residual", [model](benchmark::State& s) {
     solve<Model<K>>(s, model, fitting::AnalyticBlocks{ResidualBlocks::kPerMeasurement});
   });

@@ -12,8 +12,8 @@ each from the same run. A configuration that failed its check shows its message.
 import json
 import sys
 
-ORDER = ["split/analytic", "split/analytic_per_residual", "split/autodiff", "split/baseline_autodiff",
-         "se3/analytic", "se3/analytic_per_residual", "se3/autodiff", "se3/baseline_autodiff"]
+ORDER = ["split/analytic", "split/analytic_huber", "split/analytic_per_residual", "split/autodiff", "split/baseline_autodiff",
+         "se3/analytic", "se3/analytic_huber", "se3/analytic_per_residual", "se3/autodiff", "se3/baseline_autodiff"]
 
 
 def runs(path):

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "liespline/io/corner_observations.hpp"
@@ -61,7 +62,8 @@ class CliCalibrate : public test::CliTest {
   /// One recording for the suite. ctest runs every case in a process of its own (gtest_discover_tests),
   /// so the calibration itself runs once, in EndToEnd, which makes all of its checks on it.
   static void SetUpTestSuite() {
-    shared_ = fs::path(::testing::TempDir()) / "liespline_cli_calibrate_shared";
+    // Per process: ctest runs the cases in parallel, each making its own copy of the suite's recording.
+    shared_ = fs::path(::testing::TempDir()) / ("liespline_cli_calibrate_shared_" + std::to_string(::getpid()));
     fs::remove_all(shared_);
     fs::create_directories(shared_);
     Runner runner;

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include <ceres/crs_matrix.h>
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
