@@ -28,8 +28,11 @@ namespace liespline {
 namespace {
 
 namespace fs = std::filesystem;
+using test::on_off;
 using test::quoted;
 using test::read_text;
+using test::shown_default;
+using test::shown_number;
 using test::split;
 using test::write_text;
 
@@ -349,20 +352,6 @@ TEST_F(CliCalibrate, WarningsWithQuietAndFailedPlotsWriteNothing) {
 }
 
 // ---- --help ----
-
-std::string shown_default(const std::string& help, const std::string& option) {
-  std::smatch match;
-  if (!std::regex_search(help, match, std::regex("\n  " + option + "(?:[ ,][^\n=]*)?=(\\S+)"))) return "";
-  return match[1];
-}
-
-double shown_number(const std::string& help, const std::string& option) {
-  const std::string shown = shown_default(help, option);
-  EXPECT_FALSE(shown.empty()) << option;
-  return shown.empty() ? std::nan("") : std::stod(shown);
-}
-
-std::string on_off(bool value) { return value ? "on" : "off"; }
 
 TEST_F(CliCalibrate, HelpShowsTheLibrarysDefaults) {
   const test::ToolRun r = run("calibrate --help");

@@ -29,8 +29,11 @@ namespace liespline {
 namespace {
 
 namespace fs = std::filesystem;
+using test::on_off;
 using test::quoted;
 using test::read_text;
+using test::shown_default;
+using test::shown_number;
 using test::ToolRun;
 
 fs::path example_spline() { return fs::path(LIESPLINE_SOURCE_DIR) / "examples" / "data" / "se3_handheld.json"; }
@@ -312,21 +315,6 @@ TEST_F(Outputs, AnExistingFileKeepsItsModeAndALinkItsTarget) {
 }
 
 // ---- --help shows the true defaults ----
-
-/// The "=DEFAULT" that `fit --help` shows after `option`'s names and type, or "" when none.
-std::string shown_default(const std::string& help, const std::string& option) {
-  std::smatch match;
-  if (!std::regex_search(help, match, std::regex("\n  " + option + "(?:[ ,][^\n=]*)?=(\\S+)"))) return "";
-  return match[1];
-}
-
-double shown_number(const std::string& help, const std::string& option) {
-  const std::string shown = shown_default(help, option);
-  EXPECT_FALSE(shown.empty()) << option;
-  return shown.empty() ? std::nan("") : std::stod(shown);
-}
-
-std::string on_off(bool value) { return value ? "on" : "off"; }
 
 // The tool's defaults are the library's: FitOptions{}, ImuFitOptions{}, SmoothnessPrior{}.
 TEST_F(Outputs, FitHelpShowsTheLibrarysDefaults) {

@@ -4,9 +4,11 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -94,5 +96,22 @@ class CliTest : public ::testing::Test {
 
   fs::path dir_;
 };
+
+/// The "=DEFAULT" that a command's `--help` shows after `option`'s names and type, or "" when none.
+inline std::string shown_default(const std::string& help, const std::string& option) {
+  std::smatch match;
+  if (!std::regex_search(help, match, std::regex("\n  " + option + "(?:[ ,][^\n=]*)?=(\\S+)"))) return "";
+  return match[1];
+}
+
+/// The same as a number (NaN, and a failed expectation, when none is shown).
+inline double shown_number(const std::string& help, const std::string& option) {
+  const std::string shown = shown_default(help, option);
+  EXPECT_FALSE(shown.empty()) << option;
+  return shown.empty() ? std::nan("") : std::stod(shown);
+}
+
+/// How --help shows a switch's default.
+inline std::string on_off(bool value) { return value ? "on" : "off"; }
 
 }  // namespace liespline::test

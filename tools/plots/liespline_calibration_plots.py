@@ -32,15 +32,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+# The fit's plot script lies beside this one (in the source tree and where both are installed).
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from liespline_plots import save  # noqa: E402
+
 AXES = ("x", "y", "z")
-
-
-def save(figure, directory, name):
-    figure.tight_layout()
-    path = os.path.join(directory, name)
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
-    return path
 
 
 def read_corners(path):
