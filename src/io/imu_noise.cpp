@@ -4,7 +4,6 @@
 #include "liespline/io/imu_noise.hpp"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -109,29 +108,22 @@ std::array<std::pair<const char*, double>, 5> checked_values(const ImuNoise& noi
   return values;
 }
 
-// The shortest text that reads back to x.
-std::string shortest(double x) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, result.ptr);
-}
-
 }  // namespace
 
 void write_kalibr_imu_noise(std::ostream& out, const ImuNoise& noise) {
   checked_values(noise);
   out << "#Accelerometers\n"
-      << "accelerometer_noise_density: " << shortest(noise.accelerometer_noise_density)
+      << "accelerometer_noise_density: " << format_shortest(noise.accelerometer_noise_density)
       << "   #Noise density (continuous-time) [m/s^2/sqrt(Hz)]\n"
-      << "accelerometer_random_walk: " << shortest(noise.accelerometer_random_walk)
+      << "accelerometer_random_walk: " << format_shortest(noise.accelerometer_random_walk)
       << "   #Bias random walk [m/s^3/sqrt(Hz)]\n"
       << "\n#Gyroscopes\n"
-      << "gyroscope_noise_density: " << shortest(noise.gyroscope_noise_density)
+      << "gyroscope_noise_density: " << format_shortest(noise.gyroscope_noise_density)
       << "   #Noise density (continuous-time) [rad/s/sqrt(Hz)]\n"
-      << "gyroscope_random_walk: " << shortest(noise.gyroscope_random_walk)
+      << "gyroscope_random_walk: " << format_shortest(noise.gyroscope_random_walk)
       << "   #Bias random walk [rad/s^2/sqrt(Hz)]\n"
       << "\nrostopic: /imu0\n"
-      << "update_rate: " << shortest(noise.rate_hz) << "   #Hz\n";
+      << "update_rate: " << format_shortest(noise.rate_hz) << "   #Hz\n";
 }
 
 void write_imu_noise(std::ostream& out, const ImuNoise& noise) {

@@ -105,6 +105,12 @@ std::string format_double(double value) {
   return std::string(buffer, result.ptr);
 }
 
+std::string format_shortest(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 std::string escaped_text(std::string_view text) {
   std::string out;
   out.reserve(text.size());

@@ -21,6 +21,7 @@
 
 #include "camera_imu_problem.hpp"
 #include "fixed_format.hpp"
+#include "option_checks.hpp"
 #include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
 #include "liespline/calibration/time_offset_correlation.hpp"
@@ -35,45 +36,32 @@ constexpr int K = kCalibrationOrder;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Option checks name the options by their CameraImuCalibrationOptions paths, {0} in the text
-// (InvalidFitOption), so that the command line can name its own flags.
+// Option checks name the options by their CameraImuCalibrationOptions paths (option_checks.hpp).
 void check_options(const CameraImuCalibrationOptions& o) {
-  const auto number = [](double value) {
-    std::ostringstream out;
-    out.precision(17);
-    out << value;
-    return out.str();
-  };
-  const auto positive = [&](double value, const char* path) {
-    if (!std::isfinite(value) || !(value > 0.0))
-      throw InvalidFitOption("{0} = " + number(value) + " is invalid; it must be finite and > 0", {path});
-  };
   const auto at_least = [](long long value, long long lo, const char* path) {
-    if (value < lo)
-      throw InvalidFitOption("{0} = " + std::to_string(value) + " is invalid; it must be >= " + std::to_string(lo), {path});
+    if (value < lo) fail("{0} = " + std::to_string(value) + " is invalid; it must be >= " + std::to_string(lo), {path});
   };
   if (o.model == TrajectoryModel::kSO3) {
-    throw InvalidFitOption("{0} = so3 cannot be calibrated (it has no position); use split or se3", {"model"});
+    fail("{0} = so3 cannot be calibrated (it has no position); use split or se3", {"model"});
   }
   if (o.order != kCalibrationOrder) {
-    throw InvalidFitOption("{0} = " + std::to_string(o.order) + " is not compiled for the calibration; it must be " +
-                               std::to_string(kCalibrationOrder),
-                           {"order"});
+    fail("{0} = " + std::to_string(o.order) + " is not compiled for the calibration; it must be " +
+             std::to_string(kCalibrationOrder),
+         {"order"});
   }
   at_least(o.knot_spacing_ns, 1, "knot_spacing_ns");
-  positive(o.pixel_sigma_px, "pixel_sigma_px");
-  positive(o.huber_scale, "huber_scale");
+  require_positive(o.pixel_sigma_px, "pixel_sigma_px");
+  require_positive(o.huber_scale, "huber_scale");
   at_least(o.min_frames, 2, "min_frames");
-  positive(o.max_time_offset_s, "max_time_offset_s");
+  require_positive(o.max_time_offset_s, "max_time_offset_s");
   if (!std::isfinite(o.min_excitation_rad_s) || o.min_excitation_rad_s < 0.0) {
-    throw InvalidFitOption("{0} = " + number(o.min_excitation_rad_s) + " is invalid; it must be finite and >= 0",
-                           {"min_excitation_rad_s"});
+    fail("{0} = " + number(o.min_excitation_rad_s) + " is invalid; it must be finite and >= 0", {"min_excitation_rad_s"});
   }
   at_least(o.threads, 1, "threads");
   at_least(o.max_iterations, 1, "max_iterations");
-  positive(o.function_tolerance, "function_tolerance");
-  positive(o.gradient_tolerance, "gradient_tolerance");
-  positive(o.parameter_tolerance, "parameter_tolerance");
+  require_positive(o.function_tolerance, "function_tolerance");
+  require_positive(o.gradient_tolerance, "gradient_tolerance");
+  require_positive(o.parameter_tolerance, "parameter_tolerance");
 }
 
 void check_input(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options) {
@@ -303,10 +291,6 @@ std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& r
   }
   return warnings;
 }
-
-}  // namespace
-
-namespace {
 
 /// Σ of T_c_i and τ_c per camera from ceres::Covariance (a sparse QR of the whole Jacobian).
 void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras) {

@@ -176,10 +176,11 @@ class CalibrationProblem {
       camera.corner_errors.clear();
     }
     for_each_frame([&](const auto& f) {
+      const auto trajectory = f.corners.front().trajectory_kinematics(f.blocks.data());  // the frame's time
       for (std::size_t n = 0; n < f.corners.size(); ++n) {
         const auto& corner = f.corners[n];
         Eigen::Vector2d r;
-        if (!corner(f.blocks.data(), r.data())) continue;
+        if (!corner.residual(trajectory, f.blocks.data(), r.data())) continue;
         if (options_.keep_corner_errors) {
           result.cameras[f.camera].corner_errors.push_back(
               {f.frame->t_ns, f.frame->corners[n].corner_id, corner.measured(), r * options_.pixel_sigma_px});

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -19,16 +18,14 @@
 #include "fit_problem.hpp"
 #include "liespline/optimisation/fit_choice_names.hpp"
 #include "liespline/optimisation/initialisation.hpp"
+#include "option_checks.hpp"
 
 namespace liespline {
 namespace {
 
-// The shortest text that reads back to the value ("0.2", not "0.20000000000000001").
-std::string number(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
+using fitting::fail;
+using fitting::number;
+using fitting::require_positive;
 
 std::string vector_text(const Eigen::Vector3d& v) {
   std::ostringstream out;
@@ -38,15 +35,6 @@ std::string vector_text(const Eigen::Vector3d& v) {
 }
 
 std::string range_text(int lo, int hi) { return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]"; }
-
-// Option checks name the options by their FitOptions paths, {0} in the text (InvalidFitOption).
-[[noreturn]] void fail(const std::string& text, std::vector<std::string> option_paths) {
-  throw InvalidFitOption(text, std::move(option_paths));
-}
-
-void require_positive(double value, const std::string& option_path) {
-  if (!std::isfinite(value) || !(value > 0.0)) fail("{0} = " + number(value) + " is invalid; it must be finite and > 0", {option_path});
-}
 
 // ---------------------------------------------------------------- options
 void check_options(const FitOptions& o, bool has_poses) {

@@ -3,8 +3,6 @@
 // and timeshift_cam_imu with their posterior σ, written as Kalibr's camchain-imucam.yaml, with a
 // text report (and optionally JSON and figures).
 
-#include <unistd.h>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +33,7 @@
 #include "number_checks.hpp"
 #include "output_paths.hpp"
 #include "output_set.hpp"
+#include "progress_lines.hpp"
 #include "plot_script.hpp"
 #include "sample_csv.hpp"
 #include "subcommands.hpp"
@@ -71,12 +70,6 @@ std::vector<OutputPath> output_paths(const CalibrateCommandOptions& o) {
     }
   }
   return outputs;
-}
-
-std::string fixed(double x, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
-  return buffer;
 }
 
 std::string triple(const Eigen::Vector3d& v, int decimals) {
@@ -334,13 +327,7 @@ void run_calibrate(CalibrateCommandOptions o) {
   input.imu = std::move(imu);
   input.imu_noise = noise;
 
-  if (!o.quiet && ::isatty(STDERR_FILENO) == 1) {
-    options.progress = [](const FitProgress& p) {
-      std::fprintf(stderr, "iteration %3d  cost %.6e  change %+.3e  |gradient| %.3e  %s  %.2f s\n", p.iteration,
-                   p.cost, p.cost_change, p.gradient_max_norm, p.step_accepted ? "accepted" : "rejected",
-                   p.elapsed_s);
-    };
-  }
+  options.progress = terminal_progress(o.quiet);
   const CameraImuCalibrationResult result = [&] {
     try {
       return calibrate_camera_imu(input, options);

@@ -1,8 +1,6 @@
 // `liespline fit`: a continuous-time trajectory (spline JSON) from pose measurements and,
 // optionally, an IMU log, with a report of the solve and the residuals.
 
-#include <unistd.h>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +27,7 @@
 #include "number_checks.hpp"
 #include "output_paths.hpp"
 #include "output_set.hpp"
+#include "progress_lines.hpp"
 #include "subcommands.hpp"
 #include "usage_error.hpp"
 #include "vector_option.hpp"
@@ -238,14 +237,7 @@ void run_fit(const FitCommandOptions& o) {
     options.out_of_range = OutOfRangePolicy::kDrop;
   }
 
-  const bool show_progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
-  if (show_progress) {
-    options.progress = [](const FitProgress& p) {
-      std::fprintf(stderr, "iteration %3d  cost %.6e  change %+.3e  |gradient| %.3e  %s  %.2f s\n", p.iteration,
-                   p.cost, p.cost_change, p.gradient_max_norm, p.step_accepted ? "accepted" : "rejected",
-                   p.elapsed_s);
-    };
-  }
+  options.progress = terminal_progress(o.quiet);
 
   const FitResult result = [&] {
     try {

@@ -4,21 +4,26 @@
 // is read; CLI11's own PositiveNumber would print its range as 2.2e-308 to 1.8e308.
 
 #include <cerrno>
-#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "liespline/io/text_parsing.hpp"
+
 namespace liespline::cli {
 
 /// The shortest text that reads back to x ("-0.1", not "-0.10000000000000001").
-inline std::string shortest(double x) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, result.ptr);
+inline std::string shortest(double x) { return io::format_shortest(x); }
+
+/// x with `decimals` digits after the point, for the text reports.
+inline std::string fixed(double x, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
+  return buffer;
 }
 
 /// A finite number > 0 (and at most `max`, when it is given).

@@ -48,6 +48,10 @@ std::string format_time(TimeNs t_ns, TimeUnit unit);
 /// 17 significant digits, shortest notation (%.17g): reads back to the same double.
 std::string format_double(double value);
 
+/// The shortest text that reads back to the same double ("0.2", not "0.20000000000000001"), for
+/// messages and files people read.
+std::string format_shortest(double value);
+
 /// "'text'" shortened to 40 characters, for error messages. Control characters, NUL and bytes
 /// outside ASCII are shown escaped (\x00, \xff, \t), so binary input never reaches a terminal raw,
 /// a NUL cannot cut a message off and every message is valid UTF-8 (Python can decode it).

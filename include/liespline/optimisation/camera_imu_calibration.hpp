@@ -75,7 +75,7 @@ struct CameraImuCalibrationInput {
 /// How the posterior σ are computed; both give the same values up to round-off.
 enum class CovarianceAlgorithm {
   /// The calibration blocks' information marginalised over the trajectory (a Schur complement on
-  /// the banded Gauss–Newton matrix): seconds less than the QR on a one-minute recording.
+  /// the banded Gauss–Newton matrix; docs/calibration.md compares the times of both).
   kMarginalInformation,
   kCeresSparseQR,  ///< ceres::Covariance with SPARSE_QR of the whole Jacobian (the cross-check)
 };

@@ -102,14 +102,36 @@ struct MinusJacobians<BlockLayout<Blocks...>> {
   using type = std::tuple<typename Blocks::MinusJacobian...>;
 };
 
-// What SharedTrajectoryResidual::trajectory_kinematics returns (a placeholder for other residuals).
+// The trajectory with its Jacobians (Evaluation) and without (Value) of a SharedTrajectoryResidual;
+// placeholders for other residuals.
 template <class R>
-struct SharedTrajectoryValue {
-  using type = int;
+struct SharedTrajectoryTypes {
+  using Evaluation = int;
+  using Value = int;
 };
 template <SharedTrajectoryResidual R>
-struct SharedTrajectoryValue<R> {
-  using type = decltype(std::declval<const R&>().trajectory_kinematics(std::declval<const double* const*>()));
+struct SharedTrajectoryTypes<R> {
+  using Evaluation = typename R::TrajectoryEvaluation;
+  using Value = decltype(std::declval<const R&>().trajectory_kinematics(std::declval<const double* const*>()));
+};
+
+// The last trajectory evaluation of a batch and its u: consecutive samples at the same u (in one
+// segment) have the same kinematics and Jacobians, bit for bit, and reuse it.
+template <class Trajectory>
+class LastTrajectory {
+ public:
+  template <class Evaluate>
+  const Trajectory& at(double u, Evaluate&& evaluate) {
+    if (!trajectory_ || u != u_) {
+      trajectory_.emplace(evaluate());
+      u_ = u;
+    }
+    return *trajectory_;
+  }
+
+ private:
+  std::optional<Trajectory> trajectory_;
+  double u_ = 0.0;
 };
 
 }  // namespace detail
@@ -146,10 +168,17 @@ class SegmentBatchCostFunction final : public ceres::CostFunction {
         }
       });
       TangentJacobian<Residual> J;
-      SharedTrajectory shared;
+      [[maybe_unused]] detail::LastTrajectory<typename detail::SharedTrajectoryTypes<Residual>::Evaluation> last;
       for (std::size_t n = 0; n < samples_.size(); ++n) {
+        const Residual& sample = samples_[n];
         double* r = residuals + kRows * n;
-        if (!evaluate_sample(samples_[n], segment, parameters, r, J, shared)) return false;
+        if constexpr (SharedTrajectoryResidual<Residual>) {
+          const auto& trajectory =
+              last.at(sample.trajectory_u(parameters), [&] { return sample.evaluate_trajectory(segment, parameters); });
+          if (!sample.evaluate_with_jacobians(trajectory, parameters, r, J)) return false;
+        } else if (!sample.evaluate_with_jacobians(segment, parameters, r, J)) {
+          return false;
+        }
         if (loss_ != nullptr) robustify(r, J);
         Layout::for_each([&]<int b, class G>() {
           if (jacobians[b] == nullptr) return;
@@ -164,48 +193,16 @@ class SegmentBatchCostFunction final : public ceres::CostFunction {
   }
 
  private:
-  // The trajectory evaluation of the last sample and its u, when the residual can share it.
-  struct NoSharing {};
-  struct Sharing {
-    std::optional<typename Residual::TrajectoryEvaluation> trajectory;
-    double u = 0.0;
-  };
-  template <class R>
-  static auto shared_trajectory_type() {
-    if constexpr (SharedTrajectoryResidual<R>) return Sharing{};
-    else return NoSharing{};
-  }
-  using SharedTrajectory = decltype(shared_trajectory_type<Residual>());
-
-  static bool evaluate_sample(const Residual& sample, const typename Residual::Segment& segment,
-                              const double* const* parameters, double* r, TangentJacobian<Residual>& J,
-                              SharedTrajectory& shared) {
-    if constexpr (SharedTrajectoryResidual<Residual>) {
-      // Equal u in one segment: the same kinematics and Jacobians, bit for bit.
-      const double u = sample.trajectory_u(parameters);
-      if (!shared.trajectory || u != shared.u) {
-        shared.trajectory.emplace(sample.evaluate_trajectory(segment, parameters));
-        shared.u = u;
-      }
-      return sample.evaluate_with_jacobians(*shared.trajectory, parameters, r, J);
-    } else {
-      return sample.evaluate_with_jacobians(segment, parameters, r, J);
-    }
-  }
-
   bool evaluate_residuals(const double* const* parameters, double* residuals) const {
-    [[maybe_unused]] std::optional<typename detail::SharedTrajectoryValue<Residual>::type> trajectory;
-    [[maybe_unused]] double trajectory_u = 0.0;
+    [[maybe_unused]] detail::LastTrajectory<typename detail::SharedTrajectoryTypes<Residual>::Value> last;
     for (std::size_t n = 0; n < samples_.size(); ++n) {
+      const Residual& sample = samples_[n];
       double* r = residuals + kRows * n;
       if constexpr (SharedTrajectoryResidual<Residual>) {
-        const double u = samples_[n].trajectory_u(parameters);
-        if (!trajectory || u != trajectory_u) {
-          trajectory.emplace(samples_[n].trajectory_kinematics(parameters));
-          trajectory_u = u;
-        }
-        if (!samples_[n].residual(*trajectory, parameters, r)) return false;
-      } else if (!samples_[n](parameters, r)) {
+        const auto& trajectory =
+            last.at(sample.trajectory_u(parameters), [&] { return sample.trajectory_kinematics(parameters); });
+        if (!sample.residual(trajectory, parameters, r)) return false;
+      } else if (!sample(parameters, r)) {
         return false;
       }
       if (loss_ != nullptr) {
