@@ -152,6 +152,7 @@ if(TARGET liespline)
   # simulate --calibration, then calibrate: the truth within the posterior sigma, the outputs, bad input.
   liespline_add_cli_test(test_cli_calibrate liespline::fit)  # CameraImuCalibrationOptions{}: --help's defaults
   liespline_short_fits_in_slow_builds(test_cli_demo)
+  liespline_short_fits_in_slow_builds(test_cli_readers)
   liespline_short_fits_in_slow_builds(test_cli_calibrate)
 endif()
 

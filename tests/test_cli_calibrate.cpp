@@ -336,7 +336,9 @@ TEST_F(CliCalibrate, EndToEnd) {
 TEST_F(CliCalibrate, WarningsWithQuietAndFailedPlotsWriteNothing) {
   const fs::path out = dir_ / "out.yaml", report = dir_ / "report.json";
   ::setenv("LIESPLINE_PYTHON", "/nonexistent/python3", 1);
-  const test::ToolRun r = run(inputs(rec_) + " --pixel-sigma 0.1 --no-covariance --quiet --out " + quoted(out) + " --report-json " +
+  // A σ 10× too small gives an RMS of ~10σ from the first iterations on: three are enough.
+  const test::ToolRun r = run(inputs(rec_) + " --pixel-sigma 0.1 --no-covariance --max-iterations 3 --quiet --out " +
+                              quoted(out) + " --report-json " +
                               quoted(report) + " --plot " + quoted(dir_ / "plots"));
   ::unsetenv("LIESPLINE_PYTHON");
   for (const char* camera : {"camera 0", "camera 1"}) {

@@ -103,7 +103,16 @@ TEST_F(CliReaders, ImuCsvWithUnitsAndNoiseFromOptionsOrKalibrYaml) {
 }
 
 // BROAD: poses and IMU from one named-column CSV with units, across its mocap dropout (118 NaN
-// rows from line 9894, see test_readers_data), with the noise from the command line.
+// rows from line 9894, t = 64.62..65.03 s, see test_readers_data), with the noise from the command
+// line. Sanitizer and Debug builds (LIESPLINE_SHORT_FITS) fit 2.5 s around the dropout instead of
+// 10 s (343 s under ASan+UBSan at -O0); the checks are the same.
+#ifdef LIESPLINE_SHORT_FITS
+constexpr double kBroadFromS = 33.5, kBroadDurationS = 2.5;  // the file starts at t = 30.0 s
+#else
+constexpr double kBroadFromS = 30.0, kBroadDurationS = 10.0;
+#endif
+constexpr double kBroadImuRateHz = 286.0;
+
 TEST_F(CliReaders, SharedBroadRecordingFitsFromTheCommandLine) {
   const fs::path data = shared_data_dir();
   if (data.empty()) GTEST_SKIP() << "LIESPLINE_SHARED_DIR/data is absent; the BROAD test needs it";
@@ -114,13 +123,14 @@ TEST_F(CliReaders, SharedBroadRecordingFitsFromTheCommandLine) {
                         " --imu-csv-columns gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z --gyroscope-noise-density 2e-3"
                         " --gyroscope-random-walk 1e-5 --accelerometer-noise-density 2e-2"
                         " --accelerometer-random-walk 1e-4 --imu-rate 286 --non-finite skip --smoothness acceleration"
-                        " --from 30 --duration 10 --report-json " + quoted(dir_ / "r.json") + out());
+                        " --from " + std::to_string(kBroadFromS) + " --duration " + std::to_string(kBroadDurationS) +
+                        " --report-json " + quoted(dir_ / "r.json") + out());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto input = nlohmann::json::parse(read_text(dir_ / "r.json"))["input"];
   EXPECT_EQ(input["pose_non_finite_skipped"], 118);
   EXPECT_EQ(input["imu_non_finite_skipped"], 0);  // the IMU columns have no NaN
   EXPECT_EQ(input["imu_read"].get<int>(), input["poses_read"].get<int>() + 118);
-  EXPECT_GT(input["imu_used"].get<int>(), 2000);
+  EXPECT_GT(input["imu_used"].get<int>(), 0.9 * kBroadDurationS * kBroadImuRateHz);
 }
 
 TEST_F(CliReaders, HelpStatesTheOneQuaternionTolerance) {

@@ -272,9 +272,10 @@ TEST_P(DefaultKnots, WithinOneAndAHalfOfTheOracle) {
 }
 
 #ifdef LIESPLINE_SHORT_FITS
-// Under the sanitizers the 25 rad/s case (1000 Hz IMU) alone took 300 s; the code is the same.
-const auto kIntensities = ::testing::Values(Intensity{2.0, 100.0, 200.0}, Intensity{8.0, 200.0, 400.0});
-const auto kOffsets = ::testing::Values(-0.010, 0.003);
+// Under the sanitizers the 25 rad/s case (1000 Hz IMU) alone took 300 s, the 8 rad/s one 101 s and
+// the −10 ms offset 94 s; the code is the same for every case, whose numbers the Release suite checks.
+const auto kIntensities = ::testing::Values(Intensity{2.0, 100.0, 200.0});
+const auto kOffsets = ::testing::Values(0.003);
 #else
 const auto kIntensities = ::testing::Values(Intensity{2.0, 100.0, 200.0}, Intensity{8.0, 200.0, 400.0},
                                             Intensity{25.0, 300.0, 1000.0});
