@@ -20,6 +20,7 @@ set(LIESPLINE_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address,undef
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(cmake/NativeCeres.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -36,7 +37,7 @@ if(NOT LIESPLINE_FLATTEN)
   add_compile_definitions(LIESPLINE_NO_FLATTEN)
 endif()
 if(LIESPLINE_NATIVE)
-  add_compile_options(-march=native)
+  add_compile_options(-march=native)  # links the shared Ceres (src/CMakeLists.txt says why)
 endif()
 
 # ---- core: header-only, Eigen alone ----

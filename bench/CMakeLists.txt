@@ -2,6 +2,7 @@
 #   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DLIESPLINE_BUILD_BENCHMARKS=ON [-DLIESPLINE_NATIVE=ON]
 find_package(benchmark REQUIRED)
 find_package(Ceres REQUIRED)  # ceres::Jet for the autodiff comparisons; benchmarks only
+liespline_native_ceres()
 
 function(liespline_add_benchmark name)
   add_executable(${name} ${name}.cpp)

@@ -23,6 +23,7 @@ install(TARGETS liespline_io EXPORT liesplineTargets
 option(LIESPLINE_BUILD_CERES "Build the Ceres layer (liespline::ceres)" ON)
 if(LIESPLINE_BUILD_CERES)
   find_package(Ceres 2.1 REQUIRED)
+  liespline_native_ceres()
   add_library(liespline_ceres INTERFACE)
   add_library(liespline::ceres ALIAS liespline_ceres)
   set_target_properties(liespline_ceres PROPERTIES EXPORT_NAME ceres)

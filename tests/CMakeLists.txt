@@ -3,6 +3,7 @@ include(GoogleTest)
 # Ceres is a test-only dependency of the core tests: ceres::Jet checks that automatic
 # differentiation runs through every templated evaluation. The core itself never includes it.
 find_package(Ceres REQUIRED)
+liespline_native_ceres()
 
 # One executable per test file keeps rebuilds small; each links the core and GoogleTest.
 # Tests that read ../shared/data get its path from LIESPLINE_SHARED_DIR and skip without it.
