@@ -25,6 +25,9 @@
 // posterior σ (max_difference_sigma); and the error against the simulated truth, the largest over
 // the cameras (truth_error_mm, _deg, _ms). A configuration whose calibration differs from it by more
 // than 0.1σ in some component fails with SkipWithError.
+// covariance/marginal_information and covariance/sparse_qr: split/analytic's solve with the
+// posterior σ by each CovarianceAlgorithm; covariance_s is the time of the σ alone, which must
+// equal the reference's (the default, sparse QR) to 1e-6 relative.
 // bench/calibration_table.py turns the JSON output into the table of docs/benchmarks.md.
 //
 // Build: cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DLIESPLINE_BUILD_BENCHMARKS=ON
@@ -161,10 +164,12 @@ const fitting::CalibrationStart& start(TrajectoryModel model) {
 }
 
 template <class Model, class Costs>
-CameraImuCalibrationResult calibrate(TrajectoryModel model, Costs costs, bool covariance, bool huber = false) {
+CameraImuCalibrationResult calibrate(TrajectoryModel model, Costs costs, bool covariance, bool huber = false,
+                                     CovarianceAlgorithm algorithm = CovarianceAlgorithm::kCeresSparseQR) {
   CameraImuCalibrationOptions options = recording().calibration;
   options.model = model;
   options.compute_covariance = covariance;
+  options.covariance_algorithm = algorithm;
   options.huber = huber;
   CameraImuCalibrationResult result;
   result.cameras.resize(recording().input.cameras.size());
@@ -235,6 +240,28 @@ void solve(benchmark::State& state, TrajectoryModel model, Costs costs, bool hub
   else if (!(d.sigma <= 0.1)) state.SkipWithError("the calibration differs from split/analytic's by more than 0.1 sigma");
 }
 
+/// The posterior σ of split/analytic's solve by each algorithm: covariance_s is the time of the σ
+/// alone; they must equal the reference's (the default, sparse QR) to 1e-6 relative.
+void covariance(benchmark::State& state, CovarianceAlgorithm algorithm) {
+  const CameraImuCalibrationResult& ref = reference();
+  CameraImuCalibrationResult result;
+  for (auto _ : state) {
+    result = calibrate<SplitPoseModel<K>>(TrajectoryModel::kSplit, fitting::AnalyticBlocks{}, true, false, algorithm);
+  }
+  state.counters["covariance_s"] = result.covariance_time_s;
+  state.counters["solve_s"] = result.solve_time_s;
+  double largest = 0.0;  // relative difference of the σ from the reference's
+  for (std::size_t c = 0; c < ref.cameras.size(); ++c) {
+    const CalibratedCamera &a = result.cameras[c], &b = ref.cameras[c];
+    if (!a.camera_from_imu_sigma || !a.time_offset_sigma_s) return state.SkipWithError("no posterior sigma");
+    largest = std::max(largest, (*a.camera_from_imu_sigma - *b.camera_from_imu_sigma)
+                                    .cwiseQuotient(*b.camera_from_imu_sigma).cwiseAbs().maxCoeff());
+    largest = std::max(largest, std::abs(*a.time_offset_sigma_s / *b.time_offset_sigma_s - 1.0));
+  }
+  state.counters["max_sigma_difference"] = largest;
+  if (!(largest <= 1e-6)) state.SkipWithError("the posterior sigma differ from the default algorithm's");
+}
+
 template <template <int> class Model>
 void register_model(const char* name, TrajectoryModel model, auto baseline) {
   using Baseline = typename decltype(baseline)::template Model<K>;
@@ -263,6 +290,13 @@ struct BaselineOf {
 const bool registered = [] {
   register_model<SplitPoseModel>("split", TrajectoryModel::kSplit, BaselineOf<BaselineSplitPoseModel>{});
   register_model<SE3PoseModel>("se3", TrajectoryModel::kSE3, BaselineOf<BaselineSE3PoseModel>{});
+  for (const auto& [name, algorithm] : {std::pair{"covariance/marginal_information", CovarianceAlgorithm::kMarginalInformation},
+                                        std::pair{"covariance/sparse_qr", CovarianceAlgorithm::kCeresSparseQR}}) {
+    benchmark::RegisterBenchmark(name, [algorithm](benchmark::State& s) { covariance(s, algorithm); })
+        ->Iterations(1)
+        ->Unit(benchmark::kSecond)
+        ->UseRealTime();
+  }
   return true;
 }();
 

@@ -7,7 +7,7 @@ Per build, one row per configuration (MODEL/DIFFERENTIATION): the solve time (th
 solve_calibration, one iteration of the benchmark), Ceres' Jacobian and linear-solver parts,
 iterations, final cost, the calibration's largest difference from split/analytic's (in its
 posterior σ) and the error against the simulated truth; then the ratios of the issue's targets,
-each from the same run. A configuration that failed its check shows its message.
+each from the same run, and the time of the posterior σ by each covariance algorithm. A configuration that failed its check shows its message.
 """
 import json
 import sys
@@ -61,6 +61,12 @@ def main(paths):
         print(f"- split/autodiff against split/baseline_autodiff: {ratio('split/baseline_autodiff', 'split/autodiff')}")
         if "split/analytic" in found and "split/analytic" not in errors:
             print(f"- split/analytic solve: {found['split/analytic']['solve_s']:.2f} s (target < 5.8 s)")
+        for name in ["covariance/marginal_information", "covariance/sparse_qr"]:
+            if name in errors:
+                print(f"- {name}: failed: {errors[name]}")
+            elif name in found:
+                print(f"- {name}: posterior σ in {found[name]['covariance_s']:.2f} s "
+                      f"(σ within {found[name]['max_sigma_difference']:.1e} of the default's)")
         print()
 
 

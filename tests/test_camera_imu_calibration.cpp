@@ -13,6 +13,7 @@
 
 #include "liespline/optimisation/camera_imu_calibration.hpp"
 #include "liespline/simulation/calibration_simulator.hpp"
+#include "liespline/spline/uniform_spline.hpp"
 
 namespace liespline {
 namespace {
@@ -77,9 +78,10 @@ Eigen::Matrix<double, 6, 1> extrinsics_error(const CalibratedCamera& estimate, c
   return (estimate.camera_from_imu.inverse() * truth).log();
 }
 
-/// Every T_c_i component and τ_c within 3σ of the truth; prints the errors.
-void expect_within_three_sigma(const CameraImuCalibrationResult& result, const std::string& what) {
-  const auto& truth = recording().cameras;
+/// Every T_c_i component and τ_c within 3σ of the truth (the default recording's unless given);
+/// prints the errors.
+void expect_within_three_sigma(const CameraImuCalibrationResult& result, const std::string& what,
+                               const std::vector<simulation::SimulatedCamera>& truth = recording().cameras) {
   ASSERT_EQ(result.cameras.size(), truth.size());
   for (std::size_t c = 0; c < truth.size(); ++c) {
     const CalibratedCamera& camera = result.cameras[c];
@@ -187,6 +189,104 @@ TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {
   EXPECT_LE(default_result().final_cost, at_truth.final_cost * (1.0 + 1e-6));
 }
 
+// ---------------------------------------------------------------- random-walk biases
+
+/// A recording whose biases drift: the random walks 20× the ADIS16448's (gyroscope 3.9e-4
+/// rad/s²/√Hz, accelerometer 0.06 m/s³/√Hz). With bias knots every Δt_b = 0.5 s a drift is
+/// resolvable where the walk over one knot interval, σ_b·√Δt_b, exceeds the noise averaged over
+/// it, σ/√Δt_b, i.e. σ_b > σ/Δt_b: for the accelerometer 0.06 against 2e-3/0.5 = 4e-3, clearly;
+/// for the gyroscope 3.9e-4 against 1.7e-4/0.5 = 3.4e-4, barely. What a linear spline cannot
+/// follow, the random walk between knots, is σ_b·√(Δt_b/6) per axis: 0.017 m/s² and 1.1e-4 rad/s.
+constexpr double kDriftFactor = 20.0;
+simulation::CalibrationSimulationOptions drifting_options() {
+  simulation::CalibrationSimulationOptions options = simulation_options();
+  options.imu.noise.gyroscope_random_walk *= kDriftFactor;
+  options.imu.noise.accelerometer_random_walk *= kDriftFactor;
+  options.imu.initial_gyroscope_bias = Eigen::Vector3d(0.01, -0.02, 0.005);
+  options.imu.initial_accelerometer_bias = Eigen::Vector3d(0.1, 0.05, -0.1);
+  return options;
+}
+const auto& drifting_recording() {
+  static const auto sim = simulation::simulate_calibration(drifting_options());
+  return sim;
+}
+
+/// RMS over the IMU samples of the estimated bias spline minus the true bias, and of the true
+/// bias minus its mean (the drift), for one sensor.
+struct BiasTracking {
+  double error = 0.0, drift = 0.0;
+  Eigen::Vector3d mean_error = Eigen::Vector3d::Zero();
+};
+BiasTracking bias_tracking(const io::SplineDescription& spline, const CameraImuCalibrationResult& result, bool gyroscope) {
+  std::vector<R3d> points;
+  for (const auto& p : spline.control_points) points.emplace_back(Eigen::Vector3d(p));
+  const UniformSpline<R3d, kBiasSplineOrder> estimate(spline.t0_ns, spline.dt_ns, points);
+  const auto& imu = drifting_recording().imu;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < imu.measurements.size(); ++k) {
+    if (imu.measurements[k].t_ns < result.t_min_ns || imu.measurements[k].t_ns > result.t_max_ns) continue;
+    mean += gyroscope ? imu.biases[k].gyroscope : imu.biases[k].accelerometer;
+    ++n;
+  }
+  mean /= double(n);
+  BiasTracking t;
+  for (std::size_t k = 0; k < imu.measurements.size(); ++k) {
+    const TimeNs time = imu.measurements[k].t_ns;
+    if (time < result.t_min_ns || time > result.t_max_ns) continue;
+    const Eigen::Vector3d truth = gyroscope ? imu.biases[k].gyroscope : imu.biases[k].accelerometer;
+    t.error += (estimate.value(time).vector() - truth).squaredNorm();
+    t.mean_error += (estimate.value(time).vector() - truth) / double(n);
+    t.drift += (truth - mean).squaredNorm();
+  }
+  t.error = std::sqrt(t.error / double(n));
+  t.drift = std::sqrt(t.drift / double(n));
+  return t;
+}
+
+TEST(CameraImuCalibration, RandomWalkBiasSplinesFollowDriftingBiases) {
+  CameraImuCalibrationInput input = calibration_input(drifting_recording(), drifting_options());
+  CameraImuCalibrationOptions options;
+  options.bias_model = BiasModel::kRandomWalkSpline;
+  options.bias_knot_spacing_ns = 500'000'000;
+  const CameraImuCalibrationResult result = calibrate_camera_imu(input, options);
+  EXPECT_TRUE(result.converged) << result.termination;
+  expect_within_three_sigma(result, "random-walk biases", drifting_recording().cameras);
+  ASSERT_TRUE(result.gyroscope_bias_spline.has_value());
+  ASSERT_TRUE(result.accelerometer_bias_spline.has_value());
+  EXPECT_EQ(result.gyroscope_bias_spline->dt_ns, options.bias_knot_spacing_ns);
+  // A linear spline covering the trajectory's interval: one control point per knot, plus one.
+  const auto covered = result.t_max_ns - result.t_min_ns;
+  EXPECT_GE(result.gyroscope_bias_spline->control_points.size(), std::size_t(covered / options.bias_knot_spacing_ns) + 2);
+  const BiasTracking gyroscope = bias_tracking(*result.gyroscope_bias_spline, result, true);
+  const BiasTracking accelerometer = bias_tracking(*result.accelerometer_bias_spline, result, false);
+  std::cout << "bias error / drift RMS: gyroscope " << gyroscope.error << " / " << gyroscope.drift
+            << " rad/s, accelerometer " << accelerometer.error << " / " << accelerometer.drift << " m/s^2; mean error "
+            << gyroscope.mean_error.transpose() << " / " << accelerometer.mean_error.transpose() << "\n";
+  for (const FitWarning& w : result.warnings) ADD_FAILURE() << "unexpected warning: " << w.message;
+  if (kShort) return;  // the short recording's drift is too small to measure the tracking; one solve
+  // Measured on the 10 s recording: accelerometer error 0.041 m/s² against a drift of 0.139 (the
+  // floor above, √3·0.017 = 0.03, plus the noise); gyroscope 5.0e-4 rad/s against 8.0e-4, where
+  // the noise over a knot interval alone is √3·1.7e-4/√0.5 = 4.2e-4.
+  EXPECT_LT(accelerometer.error, 0.4 * accelerometer.drift);
+  EXPECT_LT(gyroscope.error, gyroscope.drift);  // better than the best constant
+  EXPECT_LT(gyroscope.mean_error.norm(), 0.3 * gyroscope.drift);
+
+  // The same recording with constant biases: T_c_i is 9σ off (4.5 mm, 0.18°) and τ_c 5.6σ, while
+  // the IMU's normalised RMS (1.06, 1.80) stays below the noise-model warnings' factor 3. The
+  // residuals' lag-1 correlation (up to 0.87, against −0.6 for the random-walk solve) names it.
+  options.bias_model = BiasModel::kConstant;
+  const CameraImuCalibrationResult constant = calibrate_camera_imu(input, options);
+  EXPECT_FALSE(constant.gyroscope_bias_spline.has_value());
+  bool accelerometer_warning = false;
+  for (const FitWarning& w : constant.warnings) {
+    accelerometer_warning = accelerometer_warning || (w.sensor == "accelerometer" &&
+                                                      w.message.find("use random-walk biases") != std::string::npos);
+  }
+  EXPECT_TRUE(accelerometer_warning) << "accelerometer lag-1 correlation "
+                                     << constant.imu_residual_rms.at(1).lag1_correlation.transpose();
+}
+
 // The joint SE(3) spline: the same rig within 3σ (the split model's posterior σ; the two models
 // differ only in how the spline interpolates between knots).
 TEST(CameraImuCalibration, TheSE3ModelRecoversTheRigToo) {
@@ -211,9 +311,8 @@ TEST(CameraImuCalibration, TheSE3ModelRecoversTheRigToo) {
 }
 
 /// Runs the calibration and returns the InvalidArgument's message ("" if none was thrown).
-std::string refusal(const CameraImuCalibrationInput& input) {
+std::string refusal(const CameraImuCalibrationInput& input, CameraImuCalibrationOptions options = {}) {
   try {
-    CameraImuCalibrationOptions options;
     options.compute_covariance = false;
     options.max_iterations = 1;
     calibrate_camera_imu(input, options);
@@ -223,13 +322,22 @@ std::string refusal(const CameraImuCalibrationInput& input) {
   return "";
 }
 
-// The posterior from the marginalised information (the default) against ceres::Covariance's
-// sparse QR of the whole Jacobian: the same solve, the same σ up to round-off.
+TEST(CameraImuCalibration, RefusesRandomWalkBiasesWithoutARandomWalkInTheNoise) {
+  CameraImuCalibrationInput input = default_input();
+  input.imu_noise.accelerometer_random_walk = 0.0;
+  CameraImuCalibrationOptions options;
+  options.bias_model = BiasModel::kRandomWalkSpline;
+  EXPECT_NE(refusal(input, options).find("accelerometer_random_walk > 0 as their prior, but it is 0"), std::string::npos)
+      << refusal(input, options);
+}
+
+// The posterior from ceres::Covariance's sparse QR of the whole Jacobian (the default) against the
+// marginalised information: the same solve, the same σ up to round-off.
 TEST(CameraImuCalibration, MarginalInformationAndSparseQRGiveTheSamePosterior) {
   CameraImuCalibrationOptions options;
-  options.covariance_algorithm = CovarianceAlgorithm::kCeresSparseQR;
-  const CameraImuCalibrationResult qr = calibrate_camera_imu(default_input(), options);
-  const CameraImuCalibrationResult& marginal = default_result();
+  options.covariance_algorithm = CovarianceAlgorithm::kMarginalInformation;
+  const CameraImuCalibrationResult& qr = default_result();
+  const CameraImuCalibrationResult marginal = calibrate_camera_imu(default_input(), options);
   ASSERT_EQ(qr.final_cost, marginal.final_cost);
   for (std::size_t c = 0; c < qr.cameras.size(); ++c) {
     ASSERT_TRUE(qr.cameras[c].camera_from_imu_sigma && marginal.cameras[c].camera_from_imu_sigma) << "camera " << c;

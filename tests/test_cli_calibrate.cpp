@@ -22,6 +22,7 @@
 #include "liespline/io/corner_observations.hpp"
 #include "liespline/io/kalibr_camchain.hpp"
 #include "liespline/optimisation/camera_imu_calibration.hpp"
+#include "liespline/optimisation/fit_choice_names.hpp"
 #include "test_support/cli_fixture.hpp"
 
 namespace liespline {
@@ -194,6 +195,10 @@ void CliCalibrate::json_report_has_the_result_as_typed_numbers() const {
   const nlohmann::json report = nlohmann::json::parse(read_text(shared_ / "report.json"));
   const io::KalibrCamchain ours = io::read_kalibr_camchain(shared_ / "camchain-imucam.yaml");
   const nlohmann::json& result = report["result"];
+  // The default constant biases: no bias splines.
+  EXPECT_EQ(report["options"]["bias_model"], "constant");
+  EXPECT_TRUE(result["gyroscope_bias_spline"].is_null());
+  EXPECT_TRUE(result["accelerometer_bias_spline"].is_null());
   for (const char* key : {"gyroscope_bias", "accelerometer_bias", "gravity"}) {
     ASSERT_TRUE(result[key].is_array()) << key;
     ASSERT_EQ(result[key].size(), 3u) << key;
@@ -330,6 +335,34 @@ TEST_F(CliCalibrate, EndToEnd) {
   }
 }
 
+// --bias-model random-walk-spline reaches the library and the reports: the options, the bias
+// splines' knots and control points in the JSON report, a line in the text report. Two
+// iterations without the covariance: what is checked is the plumbing (test_camera_imu_calibration
+// checks what the splines recover).
+TEST_F(CliCalibrate, RandomWalkBiasesAreReportedAsSplines) {
+  const fs::path out = dir_ / "out.yaml", report = dir_ / "report.json";
+  const test::ToolRun r = run(inputs(rec_) + " --bias-model random-walk-spline --bias-knot-spacing 0.5 --no-covariance "
+                              "--max-iterations 2 --out " + quoted(out) + " --report-json " + quoted(report));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("biases: random-walk splines, "), std::string::npos) << r.out;
+  const nlohmann::json json = nlohmann::json::parse(read_text(report));
+  EXPECT_EQ(json["options"]["bias_model"], "random-walk-spline");
+  EXPECT_EQ(json["options"]["bias_knot_spacing_ns"], 500'000'000);
+  const TimeNs t_min = json["result"]["t_min_ns"], t_max = json["result"]["t_max_ns"];
+  for (const char* sensor : {"gyroscope_bias_spline", "accelerometer_bias_spline"}) {
+    const nlohmann::json& spline = json["result"][sensor];
+    ASSERT_TRUE(spline.is_object()) << sensor;
+    EXPECT_EQ(spline["order"], 2) << sensor;
+    EXPECT_EQ(spline["dt_ns"], 500'000'000) << sensor;
+    // A linear spline covering the trajectory's interval [t_min, t_max].
+    const TimeNs t0 = spline["t0_ns"];
+    const auto points = spline["control_points"].size();
+    EXPECT_LE(t0, t_min) << sensor;
+    EXPECT_GE(t0 + TimeNs(points - 1) * 500'000'000, t_max) << sensor;
+    for (const auto& p : spline["control_points"]) EXPECT_EQ(p.size(), 3u) << sensor;
+  }
+}
+
 // One more solve (without the covariance) for two checks: a corner sigma 5x below the corners'
 // 0.5 px gives the result a warning per camera, printed on stderr with --quiet too; and when the
 // figures cannot be drawn (after the solve), none of the outputs is written.
@@ -363,6 +396,8 @@ TEST_F(CliCalibrate, HelpShowsTheLibrarysDefaults) {
   EXPECT_EQ(shown_default(help, "--model"), "split");
   EXPECT_EQ(defaults.model, TrajectoryModel::kSplit);
   EXPECT_DOUBLE_EQ(shown_number(help, "--knot-spacing"), ns_to_seconds(defaults.knot_spacing_ns));
+  EXPECT_EQ(shown_default(help, "--bias-model"), to_name(defaults.bias_model));
+  EXPECT_DOUBLE_EQ(shown_number(help, "--bias-knot-spacing"), ns_to_seconds(defaults.bias_knot_spacing_ns));
   EXPECT_DOUBLE_EQ(shown_number(help, "--pixel-sigma"), defaults.pixel_sigma_px);
   EXPECT_EQ(shown_default(help, "--huber"), on_off(defaults.huber));
   EXPECT_DOUBLE_EQ(shown_number(help, "--huber-scale"), defaults.huber_scale);

@@ -57,6 +57,7 @@ void check_options(const CameraImuCalibrationOptions& o) {
   if (!std::isfinite(o.min_excitation_rad_s) || o.min_excitation_rad_s < 0.0) {
     fail("{0} = " + number(o.min_excitation_rad_s) + " is invalid; it must be finite and >= 0", {"min_excitation_rad_s"});
   }
+  if (o.bias_model == BiasModel::kRandomWalkSpline) at_least(o.bias_knot_spacing_ns, 1, "bias_knot_spacing_ns");
   at_least(o.threads, 1, "threads");
   at_least(o.max_iterations, 1, "max_iterations");
   require_positive(o.function_tolerance, "function_tolerance");
@@ -93,6 +94,15 @@ void check_input(const CameraImuCalibrationInput& input, const CameraImuCalibrat
     }
   }
   imu_weights(input.imu_noise);  // throws for densities or a rate that are not > 0
+  if (options.bias_model == BiasModel::kRandomWalkSpline) {
+    for (const auto& [value, name] : {std::pair{input.imu_noise.gyroscope_random_walk, "gyroscope_random_walk"},
+                                      std::pair{input.imu_noise.accelerometer_random_walk, "accelerometer_random_walk"}}) {
+      if (!std::isfinite(value) || !(value > 0.0)) {
+        throw InvalidArgument("camera-IMU calibration: random-walk biases need the IMU noise's " + std::string(name) +
+                              " > 0 as their prior, but it is " + number(value));
+      }
+    }
+  }
 }
 
 /// Step 1: T_c_t per frame of `camera`, frames in time order.
@@ -233,7 +243,12 @@ CalibrationUnknowns start_values(const CameraImuCalibrationInput& input, const C
       up += interpolate_pose(poses, static_cast<double>(s.t_ns)).rotation.act(s.accel);
   }
   x.gravity = -up.normalized() * input.gravity_magnitude;
-  x.gyroscope_bias = starts.front().gyroscope_bias;
+  // Both bias models over the trajectory's interval; the accelerometer bias starts at 0.
+  const auto bias = [&](const Eigen::Vector3d& initial) {
+    return BiasBlocks(options.bias_model, x.grid.t_min_ns(), x.grid.t_max_ns(), options.bias_knot_spacing_ns, initial);
+  };
+  x.gyroscope_bias = bias(starts.front().gyroscope_bias);
+  x.accelerometer_bias = bias(Eigen::Vector3d::Zero());
   for (const CameraStart& s : starts) {
     x.camera_from_imu.push_back(s.camera_from_imu.parameters());
     x.tau0_s.push_back(s.time_offset_s);
@@ -246,6 +261,22 @@ CalibrationUnknowns start_values(const CameraImuCalibrationInput& input, const C
 std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& result,
                                              const CameraImuCalibrationOptions& options) {
   std::vector<FitWarning> warnings = noise_model_warnings(result.imu_residual_rms);
+  // The IMU residuals of a fitting calibration alternate in sign: the spline absorbs their lower
+  // half-spectrum, leaving a lag-1 correlation near −2/π (camera_imu_calibration.hpp). Positive
+  // correlation is a slow error the model does not explain, although the RMS may still look fine
+  // (a drifting bias held constant: RMS 1.1–1.8, lag-1 up to 0.87, T_c_i 9σ off in the tests).
+  for (const SensorResidualRms& imu : result.imu_residual_rms) {
+    Eigen::Index axis = 0;
+    const double correlation = imu.lag1_correlation.maxCoeff(&axis);
+    const bool named = std::any_of(warnings.begin(), warnings.end(), [&](const FitWarning& w) { return w.sensor == imu.sensor; });
+    if (named || !(correlation > kSystematicImuCorrelation)) continue;
+    warnings.push_back({imu.sensor, imu.sensor + ": the residuals are correlated in time (lag-1 correlation " +
+                                        fixed(correlation, 2) + " on " + "xyz"[axis] +
+                                        ", where a fitting calibration gives about -0.6): an error the model does not "
+                                        "explain, most often a bias that drifts (use random-walk biases, bias_model), or "
+                                        "noise densities far too small; T_c_i and the time offsets may be off by more "
+                                        "than their sigma"});
+  }
   if (!result.converged) {
     warnings.push_back({"solver", "the solver did not converge (" + result.termination +
                                       "): the calibration may be off; allow more iterations (max_iterations " +
@@ -321,11 +352,12 @@ void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, st
 }
 
 /// The same Σ from the Gauss–Newton information H = JᵀJ at the solution (the robust loss
-/// applied, as ceres::Covariance has it), marginalised over the trajectory: with the blocks
-/// ordered trajectory t, calibration c (T_c_i, τ_c, biases, gravity),
+/// applied, as ceres::Covariance has it), marginalised over the rest: with the blocks ordered
+/// t (the trajectory, the biases and gravity), c (T_c_i and τ_c of every camera),
 ///   Σ_cc = S⁻¹,   S = H_cc − H_ct·H_tt⁻¹·H_tc   (the Schur complement),
-/// where H_tt is banded (a residual touches K consecutive control points) and its sparse
-/// Cholesky factor is cheap. Equal to the QR's Σ up to round-off, in a fraction of its time.
+/// where H_tt is sparse (a residual touches K consecutive control points, plus a few bias and
+/// gravity columns, which the fill-reducing ordering puts last) and its Cholesky factor is cheap.
+/// Equal to the QR's Σ up to round-off.
 void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x,
                                  std::vector<CalibratedCamera>& cameras) {
   std::vector<double*> blocks;
@@ -340,16 +372,16 @@ void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x
   for (auto& X : x.poses) add(X.data());
   for (auto& R : x.rotations) add(R.data());
   for (auto& p : x.positions) add(p.data());
-  const int trajectory = tangent;
+  for (double* b : x.gyroscope_bias.estimated_blocks()) add(b);
+  for (double* b : x.accelerometer_bias.estimated_blocks()) add(b);
+  add(x.gravity.data());
+  const int marginalised = tangent;
   std::vector<int> extrinsics(cameras.size(), -1), time_offset(cameras.size(), -1);
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     extrinsics[c] = add(x.camera_from_imu[c].data());
     time_offset[c] = add(&x.delta_tau_s[c]);
   }
-  add(x.gyroscope_bias.data());
-  add(x.accelerometer_bias.data());
-  add(x.gravity.data());
-  const int calibration = tangent - trajectory;
+  const int calibration = tangent - marginalised;
 
   ceres::Problem::EvaluateOptions evaluate;
   evaluate.parameter_blocks = blocks;
@@ -360,11 +392,11 @@ void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x
       crs.num_rows, crs.num_cols, static_cast<Eigen::Index>(crs.values.size()), crs.rows.data(), crs.cols.data(),
       crs.values.data());
   const Eigen::SparseMatrix<double> H = (J.transpose() * J).pruned();
-  const Eigen::SparseMatrix<double> H_tt = H.topLeftCorner(trajectory, trajectory);
-  const Eigen::MatrixXd H_tc = H.topRightCorner(trajectory, calibration);
+  const Eigen::SparseMatrix<double> H_tt = H.topLeftCorner(marginalised, marginalised);
+  const Eigen::MatrixXd H_tc = H.topRightCorner(marginalised, calibration);
   const Eigen::MatrixXd H_cc = H.bottomRightCorner(calibration, calibration);
   const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> H_tt_factor(H_tt);
-  if (H_tt_factor.info() != Eigen::Success) return;  // the trajectory itself is not determined
+  if (H_tt_factor.info() != Eigen::Success) return;  // the trajectory, biases or gravity are not determined
   const Eigen::MatrixXd S = H_cc - H_tc.transpose() * H_tt_factor.solve(H_tc);
   // Rank deficiency (an unobservable calibration direction): an eigenvalue at round-off level.
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(S);
@@ -372,8 +404,9 @@ void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x
   const Eigen::MatrixXd Sigma =
       eigen.eigenvectors() * eigen.eigenvalues().cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
   for (std::size_t c = 0; c < cameras.size(); ++c) {
-    if (extrinsics[c] >= 0) cameras[c].camera_from_imu_sigma = Sigma.diagonal().segment<6>(extrinsics[c] - trajectory).cwiseSqrt();
-    if (time_offset[c] >= 0) cameras[c].time_offset_sigma_s = std::sqrt(Sigma(time_offset[c] - trajectory, time_offset[c] - trajectory));
+    const int e = extrinsics[c] - marginalised, tau = time_offset[c] - marginalised;
+    if (extrinsics[c] >= 0) cameras[c].camera_from_imu_sigma = Sigma.diagonal().segment<6>(e).cwiseSqrt();
+    if (time_offset[c] >= 0) cameras[c].time_offset_sigma_s = std::sqrt(Sigma(tau, tau));
   }
 }
 
@@ -428,8 +461,8 @@ void finish_calibration(const CameraImuCalibrationInput& input, const CameraImuC
     result.cameras[c].camera_from_imu = SE3d::from_parameters_projected(x.camera_from_imu[c]);
     result.cameras[c].time_offset_s = x.tau0_s[c] + x.delta_tau_s[c];
   }
-  result.gyroscope_bias = x.gyroscope_bias;
-  result.accelerometer_bias = x.accelerometer_bias;
+  result.gyroscope_bias = x.gyroscope_bias.result(result.gyroscope_bias_spline);
+  result.accelerometer_bias = x.accelerometer_bias.result(result.accelerometer_bias_spline);
   result.gravity = x.gravity;
   result.imu_samples = 0;
   for (const ImuSample& s : input.imu) result.imu_samples += x.grid.contains(s.t_ns) ? 1 : 0;

@@ -36,6 +36,7 @@
 #include "liespline/optimisation/residuals/imu_residuals.hpp"
 #include "liespline/optimisation/sqrt_information.hpp"
 #include "liespline/spline/knot_grid.hpp"
+#include "bias_blocks.hpp"
 #include "residual_statistics.hpp"
 #include "residual_stream.hpp"
 #include "solver_support.hpp"
@@ -43,10 +44,10 @@
 namespace liespline::fitting {
 
 template <class Model>
-using CalibrationGyroscope = GyroscopeResidual<Model, ResidualOptions{.bias_order = 1}>;
+using CalibrationGyroscope = GyroscopeResidual<Model, ResidualOptions{.bias_order = kBiasSplineOrder}>;
 template <class Model>
 using CalibrationAccelerometer =
-    AccelerometerResidual<Model, ResidualOptions{.bias_order = 1, .estimate_gravity = true}>;
+    AccelerometerResidual<Model, ResidualOptions{.bias_order = kBiasSplineOrder, .estimate_gravity = true}>;
 
 /// A camera frame with its target pose from the planar-pose step.
 struct PosedFrame {
@@ -72,8 +73,7 @@ struct CalibrationUnknowns {
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Matrix<double, 7, 1>> camera_from_imu;  // per camera [q, t]
   std::vector<double> tau0_s, delta_tau_s;                   // τ_c = τ0 + δτ; frames placed at t + τ0
-  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accelerometer_bias = Eigen::Vector3d::Zero();
+  BiasBlocks gyroscope_bias, accelerometer_bias;  // constant or random-walk splines (bias_blocks.hpp)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
 
   /// The trajectory blocks of the segment whose first control point is `first`.
@@ -148,6 +148,10 @@ class CalibrationProblem {
       if (problem_->HasParameterBlock(X.data())) problem_->SetManifold(X.data(), &se3_manifold_);
     }
     problem_->SetManifold(x_.gravity.data(), &sphere_manifold_);
+    x_.gyroscope_bias.set_constants(*problem_, true);
+    x_.accelerometer_bias.set_constants(*problem_, true);
+    x_.gyroscope_bias.add_random_walk_prior(*problem_, input_.imu_noise.gyroscope_random_walk);
+    x_.accelerometer_bias.add_random_walk_prior(*problem_, input_.imu_noise.accelerometer_random_walk);
     for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
       if (!problem_->HasParameterBlock(x_.camera_from_imu[c].data())) continue;
       problem_->SetManifold(x_.camera_from_imu[c].data(), &se3_manifold_);
@@ -213,19 +217,20 @@ class CalibrationProblem {
 
   void add_imu() {
     const ImuWeights W = imu_weights(input_.imu_noise);
-    const ImuCalibration calibration{.gravity = x_.gravity};
+    ImuCalibration calibration{.gravity = x_.gravity};
     gyroscope_ = {};
     accelerometer_ = {};
     for (const ImuSample& s : input_.imu) {
       if (!x_.grid.contains(s.t_ns)) continue;
       const SegmentLocation at = locate(x_.grid, s.t_ns);
+      calibration.bias_location = x_.gyroscope_bias.location(s.t_ns);
       std::vector<double*> blocks;
       x_.append_trajectory(at.index, true, false, blocks);
-      blocks.push_back(x_.gyroscope_bias.data());
+      x_.gyroscope_bias.append(calibration.bias_location, blocks);
       gyroscope_.add(CalibrationGyroscope<Model>(at, s.gyro, W.gyroscope, calibration), blocks);
       blocks.clear();
       x_.append_trajectory(at.index, true, true, blocks);
-      blocks.push_back(x_.accelerometer_bias.data());
+      x_.accelerometer_bias.append(calibration.bias_location, blocks);
       blocks.push_back(x_.gravity.data());
       accelerometer_.add(CalibrationAccelerometer<Model>(at, s.accel, W.accelerometer, calibration), std::move(blocks));
     }

@@ -5,33 +5,23 @@
 #include <cmath>
 #include <utility>
 
-#include "liespline/optimisation/residuals/random_walk_residual.hpp"
-#include "liespline/optimisation/sqrt_information.hpp"
-#include "liespline/spline/uniform_spline.hpp"
-
 namespace liespline::fitting {
 
 ImuBlocks::ImuBlocks(const ImuFitOptions& imu, const PreparedFit& prepared)
     : imu_(imu),
-      t_min_ns_(prepared.t_min_ns),
-      t_max_ns_(prepared.t_max_ns),
+      gyroscope_bias_(imu.bias_model, prepared.t_min_ns, prepared.t_max_ns, imu.bias_knot_spacing_ns,
+                      imu.initial_gyroscope_bias.value_or(Eigen::Vector3d::Zero())),
+      accelerometer_bias_(imu.bias_model, prepared.t_min_ns, prepared.t_max_ns, imu.bias_knot_spacing_ns,
+                          imu.initial_accelerometer_bias.value_or(Eigen::Vector3d::Zero())),
       gravity_(imu.gravity),
       imu_rotation_(imu.imu_to_body.parameters()),
-      tau0_s_(imu.initial_time_offset_s) {
-  std::size_t bias_points = kBiasSplineOrder;
-  if (imu.bias_model == BiasModel::kRandomWalkSpline) {
-    bias_grid_ = KnotGrid::covering(t_min_ns_, t_max_ns_, imu.bias_knot_spacing_ns, kBiasSplineOrder);
-    bias_points = bias_grid_->num_control_points;
-  }
-  gyroscope_bias_.assign(bias_points, imu.initial_gyroscope_bias.value_or(Eigen::Vector3d::Zero()));
-  accelerometer_bias_.assign(bias_points, imu.initial_accelerometer_bias.value_or(Eigen::Vector3d::Zero()));
-}
+      tau0_s_(imu.initial_time_offset_s) {}
 
 void ImuBlocks::initialise(const ImuStartSums& sums) {
   if (sums.samples == 0) return;
   const auto n = static_cast<double>(sums.samples);
   if (imu_.estimate_gyroscope_bias && !imu_.initial_gyroscope_bias) {
-    for (auto& b : gyroscope_bias_) b = sums.rate_offset / n;
+    gyroscope_bias_.set(sums.rate_offset / n);
   }
   if (imu_.estimate_gravity && imu_.use_accelerometer && sums.gravity.norm() > 1e-9 * n) {
     gravity_ = sums.gravity.normalized() * imu_.gravity.norm();
@@ -43,48 +33,36 @@ void ImuBlocks::absorb_time_offset() {
   delta_tau_s_ = 0.0;
 }
 
-SegmentLocation ImuBlocks::bias_location(TimeNs t) const {
-  return bias_grid_ ? locate(*bias_grid_, t) : SegmentLocation{0, 0.0, 1.0};
-}
+SegmentLocation ImuBlocks::bias_location(TimeNs t) const { return gyroscope_bias_.location(t); }
 
-void ImuBlocks::append_gyroscope_blocks(std::size_t bias_first, std::vector<double*>& blocks) {
-  for (int b = 0; b < kBiasSplineOrder; ++b) blocks.push_back(gyroscope_bias_[bias_first + b].data());
+void ImuBlocks::append_gyroscope_blocks(const SegmentLocation& bias_at, std::vector<double*>& blocks) {
+  gyroscope_bias_.append(bias_at, blocks);
   blocks.push_back(imu_rotation_.data());
   blocks.push_back(&delta_tau_s_);
 }
 
-void ImuBlocks::append_accelerometer_blocks(std::size_t bias_first, std::vector<double*>& blocks) {
-  for (int b = 0; b < kBiasSplineOrder; ++b) blocks.push_back(accelerometer_bias_[bias_first + b].data());
+void ImuBlocks::append_accelerometer_blocks(const SegmentLocation& bias_at, std::vector<double*>& blocks) {
+  accelerometer_bias_.append(bias_at, blocks);
   blocks.push_back(gravity_.data());
   blocks.push_back(imu_rotation_.data());
   blocks.push_back(&delta_tau_s_);
 }
 
 void ImuBlocks::add_random_walk_priors(ceres::Problem& problem) {
-  if (!bias_grid_) return;
-  const double dt_b = ns_to_seconds(imu_.bias_knot_spacing_ns);
-  const auto add = [&](std::vector<Eigen::Vector3d>& bias, double random_walk, bool used) {
-    if (!used) return;
-    const auto W = sqrt_information_from_sigma<3>(random_walk_sigma(random_walk, dt_b));
-    for (std::size_t m = 0; m + 1 < bias.size(); ++m) {
-      problem.AddResidualBlock(make_analytic_cost_function(RandomWalkResidual<3>(W)).release(), nullptr,
-                               bias[m].data(), bias[m + 1].data());
-    }
-  };
-  add(gyroscope_bias_, imu_.noise.gyroscope_random_walk, imu_.use_gyroscope && imu_.estimate_gyroscope_bias);
-  add(accelerometer_bias_, imu_.noise.accelerometer_random_walk,
-      imu_.use_accelerometer && imu_.estimate_accelerometer_bias);
+  if (imu_.use_gyroscope && imu_.estimate_gyroscope_bias) {
+    gyroscope_bias_.add_random_walk_prior(problem, imu_.noise.gyroscope_random_walk);
+  }
+  if (imu_.use_accelerometer && imu_.estimate_accelerometer_bias) {
+    accelerometer_bias_.add_random_walk_prior(problem, imu_.noise.accelerometer_random_walk);
+  }
 }
 
 void ImuBlocks::set_manifolds_and_constants(ceres::Problem& problem) {
   const auto constant = [&](double* block, bool is_constant) {
     if (is_constant && problem.HasParameterBlock(block)) problem.SetParameterBlockConstant(block);
   };
-  for (std::size_t m = 0; m < gyroscope_bias_.size(); ++m) {
-    const bool dummy = !bias_grid_ && m > 0;  // constant bias: only the first block is used
-    constant(gyroscope_bias_[m].data(), dummy || !imu_.estimate_gyroscope_bias);
-    constant(accelerometer_bias_[m].data(), dummy || !imu_.estimate_accelerometer_bias);
-  }
+  gyroscope_bias_.set_constants(problem, imu_.estimate_gyroscope_bias);
+  accelerometer_bias_.set_constants(problem, imu_.estimate_accelerometer_bias);
   if (problem.HasParameterBlock(gravity_.data())) problem.SetManifold(gravity_.data(), &sphere_manifold_);
   constant(gravity_.data(), !imu_.estimate_gravity);
   if (problem.HasParameterBlock(imu_rotation_.data())) problem.SetManifold(imu_rotation_.data(), &so3_manifold_);
@@ -96,35 +74,6 @@ void ImuBlocks::set_manifolds_and_constants(ceres::Problem& problem) {
   } else {
     problem.SetParameterBlockConstant(&delta_tau_s_);
   }
-}
-
-/// The constant bias, or the bias spline (and its time average, sampled eight times per knot
-/// interval).
-Eigen::Vector3d ImuBlocks::bias_result(const std::vector<Eigen::Vector3d>& bias,
-                                       std::optional<io::SplineDescription>& spline) const {
-  if (!bias_grid_) return bias.front();
-  io::SplineDescription d;
-  d.group = io::GroupKind::kRn;
-  d.dim = 3;
-  d.order = kBiasSplineOrder;
-  d.t0_ns = bias_grid_->t0_ns;
-  d.dt_ns = bias_grid_->dt_ns;
-  d.source = "fit_trajectory (bias)";
-  std::vector<R3d> points;
-  for (const auto& b : bias) {
-    d.control_points.push_back(b);
-    points.emplace_back(b);
-  }
-  spline = std::move(d);
-  const UniformSpline<R3d, kBiasSplineOrder> bias_spline(bias_grid_->t0_ns, bias_grid_->dt_ns, points);
-  const std::size_t samples = 8 * bias_spline.num_segments();
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  const double step = static_cast<double>(t_max_ns_ - t_min_ns_) / static_cast<double>(samples);
-  for (std::size_t n = 0; n < samples; ++n) {
-    sum += bias_spline.value(t_min_ns_ + static_cast<TimeNs>(std::llround((static_cast<double>(n) + 0.5) * step)))
-               .vector();
-  }
-  return sum / static_cast<double>(samples);
 }
 
 /// σ of τ: the δτ entry of the covariance (JᵀJ)⁻¹ of the whitened residuals at the solution.
@@ -146,9 +95,9 @@ std::optional<double> ImuBlocks::time_offset_sigma(ceres::Problem& problem) cons
 void ImuBlocks::report(ceres::Problem& problem, FitResult& result) const {
   FitReport& report = result.report;
   report.imu_time_offset_sigma_s = time_offset_sigma(problem);
-  if (imu_.use_gyroscope) report.gyroscope_bias = bias_result(gyroscope_bias_, result.gyroscope_bias_spline);
+  if (imu_.use_gyroscope) report.gyroscope_bias = gyroscope_bias_.result(result.gyroscope_bias_spline);
   if (imu_.use_accelerometer) {
-    report.accelerometer_bias = bias_result(accelerometer_bias_, result.accelerometer_bias_spline);
+    report.accelerometer_bias = accelerometer_bias_.result(result.accelerometer_bias_spline);
     report.gravity = gravity_;
   }
   report.imu_time_offset_s = time_offset_s();

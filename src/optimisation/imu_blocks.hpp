@@ -4,9 +4,8 @@
 // IMU-to-body rotation R_BI and the clock offset δτ — with their start values, manifolds,
 // constants, random-walk priors and report.
 //
-// A constant bias is the linear bias spline's first control point at u = 0 (coefficients 1, 0);
-// the second is a constant dummy block, so both bias models share one residual type. Blocks that
-// are not estimated are passed and held constant: one residual type per sensor.
+// Both bias models share one residual type (bias_blocks.hpp). Blocks that are not estimated are
+// passed and held constant: one residual type per sensor.
 
 #include <ceres/problem.h>
 #include <ceres/sphere_manifold.h>
@@ -17,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "bias_blocks.hpp"
 #include "liespline/optimisation/lie_group_manifold.hpp"
 #include "liespline/optimisation/residuals/segment_location.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
@@ -51,8 +51,8 @@ class ImuBlocks {
   /// Where an IMU stamp falls on the bias spline (a constant bias: u = 0 of segment 0).
   SegmentLocation bias_location(TimeNs t) const;
   /// The bias, gravity (accelerometer), R_BI and δτ blocks after the trajectory blocks.
-  void append_gyroscope_blocks(std::size_t bias_first, std::vector<double*>& blocks);
-  void append_accelerometer_blocks(std::size_t bias_first, std::vector<double*>& blocks);
+  void append_gyroscope_blocks(const SegmentLocation& bias_at, std::vector<double*>& blocks);
+  void append_accelerometer_blocks(const SegmentLocation& bias_at, std::vector<double*>& blocks);
   /// The bias random walk between consecutive bias control points (random-walk spline only).
   void add_random_walk_priors(ceres::Problem& problem);
   void set_manifolds_and_constants(ceres::Problem& problem);
@@ -63,13 +63,8 @@ class ImuBlocks {
  private:
   std::optional<double> time_offset_sigma(ceres::Problem& problem) const;
 
-  Eigen::Vector3d bias_result(const std::vector<Eigen::Vector3d>& bias,
-                              std::optional<io::SplineDescription>& spline) const;
-
   ImuFitOptions imu_;
-  TimeNs t_min_ns_, t_max_ns_;
-  std::optional<KnotGrid> bias_grid_;  // BiasModel::kRandomWalkSpline
-  std::vector<Eigen::Vector3d> gyroscope_bias_, accelerometer_bias_;
+  BiasBlocks gyroscope_bias_, accelerometer_bias_;
   Eigen::Vector3d gravity_;
   Eigen::Vector4d imu_rotation_;
   double tau0_s_ = 0.0, delta_tau_s_ = 0.0;

@@ -208,16 +208,15 @@ class ProblemBuilder final : public FitProblem {
       if (locations) locations->push_back(at);
       ImuCalibration calibration;
       calibration.bias_location = imu_->bias_location(s.t_ns);
-      const std::size_t bias_first = calibration.bias_location.index;
       if (imu.use_gyroscope) {
         std::vector<double*> blocks = trajectory_.blocks(at.index, GyroscopeSensor::needs);
-        imu_->append_gyroscope_blocks(bias_first, blocks);
+        imu_->append_gyroscope_blocks(calibration.bias_location, blocks);
         gyroscope.add(Gyroscope(at, s.gyro, W.gyroscope, calibration), std::move(blocks));
       }
       if constexpr (kHasAccelerometer) {
         if (imu.use_accelerometer) {
           std::vector<double*> blocks = trajectory_.blocks(at.index, AccelerometerSensor::needs);
-          imu_->append_accelerometer_blocks(bias_first, blocks);
+          imu_->append_accelerometer_blocks(calibration.bias_location, blocks);
           accelerometer.add(Accelerometer(at, s.accel, W.accelerometer, calibration), std::move(blocks));
         }
       }

@@ -28,6 +28,7 @@
 #include "liespline/io/text_parsing.hpp"
 #include "liespline/optimisation/camera_imu_calibration.hpp"
 #include "liespline/optimisation/fit_choice_names.hpp"
+#include "choice_option.hpp"
 #include "help_format.hpp"
 #include "measurement_files.hpp"
 #include "number_checks.hpp"
@@ -53,6 +54,7 @@ struct CalibrateCommandOptions {
   CameraImuCalibrationOptions calibration;
   std::string model = std::string(to_name(CameraImuCalibrationOptions{}.model));
   double knot_spacing_s = ns_to_seconds(CameraImuCalibrationOptions{}.knot_spacing_ns);
+  double bias_knot_spacing_s = ns_to_seconds(CameraImuCalibrationOptions{}.bias_knot_spacing_ns);
   bool quiet = false;
 };
 
@@ -134,9 +136,18 @@ json result_json(const CameraImuCalibrationResult& r) {
   for (const SensorResidualRms& s : r.imu_residual_rms) residuals.push_back(residual_rms_json(s));
   json warnings = json::array();
   for (const FitWarning& w : r.warnings) warnings.push_back({{"sensor", w.sensor}, {"message", w.message}});
+  // A bias spline as its knots and control points (Rn, dim 3, order kBiasSplineOrder).
+  const auto spline_json = [](const std::optional<io::SplineDescription>& spline) -> json {
+    if (!spline) return nullptr;
+    json points = json::array();
+    for (const Eigen::VectorXd& p : spline->control_points) points.push_back({p[0], p[1], p[2]});
+    return {{"order", spline->order}, {"t0_ns", spline->t0_ns}, {"dt_ns", spline->dt_ns}, {"control_points", points}};
+  };
   return {{"cameras", cameras},
           {"gyroscope_bias", vec(r.gyroscope_bias)},
           {"accelerometer_bias", vec(r.accelerometer_bias)},
+          {"gyroscope_bias_spline", spline_json(r.gyroscope_bias_spline)},
+          {"accelerometer_bias_spline", spline_json(r.accelerometer_bias_spline)},
           {"gravity", vec(r.gravity)},
           {"gyroscope_normalised_rms", r.gyroscope_normalised_rms},
           {"accelerometer_normalised_rms", r.accelerometer_normalised_rms},
@@ -169,6 +180,8 @@ json options_json(const CameraImuCalibrationOptions& o) {
           {"min_frames", o.min_frames},
           {"max_time_offset_s", o.max_time_offset_s},
           {"min_excitation_rad_s", o.min_excitation_rad_s},
+          {"bias_model", std::string(to_name(o.bias_model))},
+          {"bias_knot_spacing_ns", o.bias_knot_spacing_ns},
           {"threads", o.threads},
           {"max_iterations", o.max_iterations},
           {"function_tolerance", o.function_tolerance},
@@ -231,6 +244,10 @@ std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibra
           << ", translation [mm] " << triple(1e3 * T_cn_cnm1.translation(), 3) << "\n";
     }
   }
+  if (r.gyroscope_bias_spline) {
+    out << "biases: random-walk splines, " << r.gyroscope_bias_spline->control_points.size() << " control points every "
+        << fixed(ns_to_seconds(r.gyroscope_bias_spline->dt_ns), 3) << " s (in --report-json); their time averages:\n";
+  }
   out << "gyroscope bias [rad/s]: " << triple(r.gyroscope_bias, 6) << "\n"
       << "accelerometer bias [m/s^2]: " << triple(r.accelerometer_bias, 5) << "\n"
       << "gravity [m/s^2] (target frame): " << triple(r.gravity, 5) << "\n"
@@ -279,9 +296,11 @@ void write_corner_table(std::ostream& out, const CameraImuCalibrationResult& r) 
 // The CLI option behind a CameraImuCalibrationOptions field, for the library's InvalidFitOption
 // messages (the tool's validators catch most values before the library sees them).
 std::string cli_option_name(const std::string& option_path) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 8> kOptions = {{
+  static const std::array<std::pair<std::string_view, std::string_view>, 10> kOptions = {{
       {"model", "--model"},
       {"knot_spacing_ns", "--knot-spacing"},
+      {"bias_model", "--bias-model"},
+      {"bias_knot_spacing_ns", "--bias-knot-spacing"},
       {"pixel_sigma_px", "--pixel-sigma"},
       {"huber_scale", "--huber-scale"},
       {"min_frames", "--min-frames"},
@@ -301,6 +320,7 @@ void run_calibrate(CalibrateCommandOptions o) {
   CameraImuCalibrationOptions& options = o.calibration;
   options.model = from_name<TrajectoryModel>(o.model);
   options.knot_spacing_ns = seconds_option_to_ns(o.knot_spacing_s, "--knot-spacing");
+  options.bias_knot_spacing_ns = seconds_option_to_ns(o.bias_knot_spacing_s, "--bias-knot-spacing");
   options.keep_corner_errors = o.plot_dir.has_value();
 
   // Read everything before solving, so a bad file fails fast.
@@ -456,6 +476,12 @@ void add_calibrate_command(CLI::App& app) {
                   "frames with a target pose every camera needs (fewer: an error)")
       ->check(integer_in(2, 1'000'000'000))
       ->capture_default_str();
+  add_choice_option(cal, o->calibration.bias_model,
+                    "constant (as in the paper's Table 3), or random-walk-spline: linear bias splines with knots every "
+                    "--bias-knot-spacing s and the --imu file's random walks as their prior, for biases that drift");
+  cal->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")
+      ->check(seconds_duration())
+      ->capture_default_str();
   add_switch(cal, "--covariance", o->calibration.compute_covariance,
              "the posterior sigma of T_cam_imu and timeshift_cam_imu (ceres::Covariance)");
   cal->add_option("--threads", o->calibration.threads, "Ceres threads")
@@ -468,8 +494,8 @@ void add_calibrate_command(CLI::App& app) {
   cal->footer(
       "Conventions (Kalibr's): T_cam_imu maps IMU-frame points into the camera frame; timeshift_cam_imu is\n"
       "t_imu = t_cam + timeshift_cam_imu [s]; T_cn_cnm1 maps camera n-1's frame into camera n's. The world is\n"
-      "the target frame; gravity is estimated (|g| = 9.81 m/s^2), with constant gyroscope and accelerometer\n"
-      "biases; intrinsics are held fixed. In the JSON report quaternions are x, y, z, w and every transform\n"
+      "the target frame; gravity is estimated (|g| = 9.81 m/s^2), with the gyroscope and accelerometer\n"
+      "biases (--bias-model); intrinsics are held fixed. In the JSON report quaternions are x, y, z, w and every transform\n"
       "is given as translation, quaternion and 4x4 matrix; sigma of T_cam_imu is of its tangent (rho [m],\n"
       "phi [rad]) at T_cam_imu * Exp(rho, phi). A progress line per solver iteration goes to stderr when it\n"
       "is a terminal (not with --quiet); warnings go to stderr always.");

@@ -1,7 +1,8 @@
 #pragma once
 // Camera–IMU calibration (issue 13 item 5): the extrinsics T_c_i and clock offsets τ_c of one or
 // more cameras relative to an IMU, jointly with the IMU's trajectory (a spline), gravity and
-// constant gyroscope and accelerometer biases, from calibration-target corners and IMU samples.
+// gyroscope and accelerometer biases (constant, or random-walk splines), from calibration-target
+// corners and IMU samples.
 //
 //   CameraImuCalibrationInput input{frames, target, {{intrinsics0}, {intrinsics1}}, imu, noise};
 //   const CameraImuCalibrationResult result = calibrate_camera_imu(input);
@@ -19,12 +20,13 @@
 //     the translation of T_c_i starts at 0 (as Kalibr's does) unless a start value is given;
 //  3. the spline's control points from the IMU poses T_w_c·T_c_i of the first camera,
 //     interpolated at the control points' times; gravity from the mean of R_w_i·a_meas over the
-//     recording (its mean acceleration is small); accelerometer bias 0;
+//     recording (its mean acceleration is small); accelerometer bias 0; a random-walk bias spline
+//     starts at the constant start value;
 //  4. one Levenberg–Marquardt solve of everything: corner residuals (one batch block per camera
-//     frame, Huber per corner) and gyroscope/accelerometer residuals (one batch block per knot
-//     interval); re-solved (at most kMaxCalibrationSolves times) while τ_c moves frames across knots;
-//  5. T_c_i and τ_c with their posterior σ: the inverse of the Gauss–Newton information of the
-//     calibration blocks marginalised over the trajectory (or ceres::Covariance, SPARSE_QR).
+//     frame, Huber per corner), gyroscope/accelerometer residuals (one batch block per knot
+//     interval) and, for random-walk biases, the random-walk prior; re-solved (at most kMaxCalibrationSolves times) while τ_c moves frames across knots;
+//  5. T_c_i and τ_c with their posterior σ: ceres::Covariance (SPARSE_QR), or the inverse of the
+//     Gauss–Newton information of the calibration blocks marginalised over the rest.
 //
 // Compiled for the split R³ × SO(3) and the joint SE(3) trajectory at order 5 only (the paper's
 // Table 3: K = 5, Δt = 10 ms), one instantiation each, to keep the unit's compile time down; other
@@ -43,6 +45,7 @@
 #include "liespline/core/time.hpp"
 #include "liespline/groups/se3.hpp"
 #include "liespline/io/corner_observations.hpp"
+#include "liespline/io/spline_description.hpp"
 #include "liespline/measurements/imu_noise.hpp"
 #include "liespline/measurements/samples.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
@@ -74,10 +77,12 @@ struct CameraImuCalibrationInput {
 
 /// How the posterior σ are computed; both give the same values up to round-off.
 enum class CovarianceAlgorithm {
-  /// The calibration blocks' information marginalised over the trajectory (a Schur complement on
-  /// the banded Gauss–Newton matrix; docs/calibration.md compares the times of both).
+  /// ceres::Covariance with SPARSE_QR of the whole Jacobian: 0.49 s on the one-minute Table 3
+  /// recording (docs/benchmarks.md), where a frame is a 7-row block.
+  kCeresSparseQR,
+  /// The calibration blocks' information marginalised over the rest (a Schur complement on the
+  /// Gauss–Newton matrix): the cross-check, 24× slower there (11.9 s).
   kMarginalInformation,
-  kCeresSparseQR,  ///< ceres::Covariance with SPARSE_QR of the whole Jacobian (the cross-check)
 };
 
 struct CameraImuCalibrationOptions {
@@ -93,18 +98,29 @@ struct CameraImuCalibrationOptions {
   int min_frames = 10;        ///< usable frames (planar pose accepted) every camera must have
   double max_time_offset_s = 0.05;  ///< |τ_c| bound of the search and of the solve
   double min_excitation_rad_s = 0.05;  ///< RMS rate every axis must see (estimate_camera_imu_rotation)
+  /// The IMU biases over time (trajectory_fitter.hpp): constant, as in the paper's Table 3, or a
+  /// linear random-walk spline with knots every bias_knot_spacing_ns and the IMU noise's random
+  /// walks as its prior (which must then be > 0), for long recordings or IMUs whose bias drifts.
+  BiasModel bias_model = BiasModel::kConstant;
+  TimeNs bias_knot_spacing_ns = 1'000'000'000;  ///< Δt_b of the random-walk bias splines
   int threads = 1;
   int max_iterations = 50;
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
   bool compute_covariance = true;  ///< the posterior σ of T_c_i and τ_c
-  CovarianceAlgorithm covariance_algorithm = CovarianceAlgorithm::kMarginalInformation;
+  CovarianceAlgorithm covariance_algorithm = CovarianceAlgorithm::kCeresSparseQR;
   /// Keep every corner's error after the solve in CalibratedCamera::corner_errors (for plots; a
   /// 60 s stereo recording has ~10⁶ corners, so off by default).
   bool keep_corner_errors = false;
   std::function<void(const FitProgress&)> progress;  ///< once per solver iteration
 };
+
+/// An IMU sensor whose residuals' lag-1 correlation exceeds this on some axis is warned about:
+/// those of a fitting calibration are near −2/π ≈ −0.64 (the spline absorbs the noise below half
+/// its knot rate), white noise would give 0, and a slow unmodelled error (a drifting bias held
+/// constant) drives it towards 1.
+inline constexpr double kSystematicImuCorrelation = 0.25;
 
 /// A corner error component beyond this many σ after the solve counts as an outlier.
 inline constexpr double kCornerOutlierSigmas = 3.0;
@@ -139,8 +155,12 @@ struct CalibratedCamera {
 
 struct CameraImuCalibrationResult {
   std::vector<CalibratedCamera> cameras;
-  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();      ///< [rad/s], IMU frame
-  Eigen::Vector3d accelerometer_bias = Eigen::Vector3d::Zero();  ///< [m/s²], IMU frame
+  /// Constant biases, or the time average of the bias splines [rad/s], [m/s²] (IMU frame).
+  Eigen::Vector3d gyroscope_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accelerometer_bias = Eigen::Vector3d::Zero();
+  /// With BiasModel::kRandomWalkSpline: the bias splines (Rn, dim 3, order kBiasSplineOrder, on
+  /// the IMU clock); else unset.
+  std::optional<io::SplineDescription> gyroscope_bias_spline, accelerometer_bias_spline;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();             ///< world (target) frame [m/s²]
   double gyroscope_normalised_rms = 0.0;      ///< RMS of the whitened gyroscope residual components
   double accelerometer_normalised_rms = 0.0;  ///< the same for the accelerometer
@@ -148,7 +168,8 @@ struct CameraImuCalibrationResult {
   /// (as the fitter reports them: trajectory_fitter.hpp, SensorResidualRms).
   std::vector<SensorResidualRms> imu_residual_rms;
   /// What is far from its noise model or otherwise doubtful (no convergence, a τ_c at its bound,
-  /// no posterior σ, many frames rejected), each in words with the likely cause.
+  /// no posterior σ, many frames rejected, IMU residuals correlated in time), each in words with
+  /// the likely cause.
   std::vector<FitWarning> warnings;
   std::size_t imu_samples = 0;                ///< inside the spline, used
   TimeNs t_min_ns = 0, t_max_ns = 0, dt_ns = 0;  ///< the spline's interval and knot spacing
@@ -167,7 +188,8 @@ struct CameraImuCalibrationResult {
 /// Throws InvalidArgument (naming what is missing) for: no cameras, a frame of an unknown camera
 /// or with a corner id off the target, invalid intrinsics, a model or order not compiled, a
 /// camera with fewer than options.min_frames usable frames, IMU samples not strictly increasing
-/// or not covering the frames' span (within max_time_offset_s), a τ_c the angular speeds do not
+/// or not covering the frames' span (within max_time_offset_s), random-walk biases with a random
+/// walk in the IMU noise that is not > 0, a τ_c the angular speeds do not
 /// determine (no start value), too little rotation about some axis (the rotation step names it);
 /// InvalidFitOption (an InvalidArgument naming the option by its field name and its value) for
 /// options out of range.
