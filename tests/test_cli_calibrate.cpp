@@ -336,14 +336,17 @@ TEST_F(CliCalibrate, EndToEnd) {
 }
 
 // --bias-model random-walk-spline reaches the library and the reports: the options, the bias
-// splines' knots and control points in the JSON report, a line in the text report. Two
+// splines' knots and control points in the JSON report, a line in the text report, the figure. Two
 // iterations without the covariance: what is checked is the plumbing (test_camera_imu_calibration
 // checks what the splines recover).
 TEST_F(CliCalibrate, RandomWalkBiasesAreReportedAsSplines) {
   const fs::path out = dir_ / "out.yaml", report = dir_ / "report.json";
+  const bool plots = matplotlib_available();  // the IMU figure draws the splines over time
   const test::ToolRun r = run(inputs(rec_) + " --bias-model random-walk-spline --bias-knot-spacing 0.5 --no-covariance "
-                              "--max-iterations 2 --out " + quoted(out) + " --report-json " + quoted(report));
+                              "--max-iterations 2 --out " + quoted(out) + " --report-json " + quoted(report) +
+                              (plots ? " --plot " + quoted(dir_ / "plots") : std::string()));
   ASSERT_EQ(r.status, 0) << r.err;
+  if (plots) EXPECT_GT(fs::file_size(dir_ / "plots" / "imu.png"), 10'000u);
   EXPECT_NE(r.out.find("biases: random-walk splines, "), std::string::npos) << r.out;
   const nlohmann::json json = nlohmann::json::parse(read_text(report));
   EXPECT_EQ(json["options"]["bias_model"], "random-walk-spline");

@@ -115,15 +115,33 @@ def imu_figure(result):
     axes[1].set_xticklabels(["gyroscope", "accelerometer"])
     axes[1].set_title("normalised IMU residual rms")
     axes[1].grid(True, axis="y", alpha=0.3)
-    axes[2].bar(positions - 0.2, 1e3 * np.array(result["gyroscope_bias"]), 0.4, label="gyroscope [mrad/s]")
-    axes[2].bar(positions + 0.2, 1e3 * np.array(result["accelerometer_bias"]), 0.4, label="accelerometer [mm/s²]")
-    axes[2].set_xticks(positions)
-    axes[2].set_xticklabels(AXES)
-    axes[2].axhline(0.0, color="k", linewidth=0.6)
-    axes[2].set_title("estimated biases (IMU frame)")
-    axes[2].legend(fontsize="small")
-    axes[2].grid(True, axis="y", alpha=0.3)
+    bias_panel(axes[2], result)
     return figure
+
+
+def bias_panel(axis, result):
+    """Constant biases as bars; random-walk bias splines (--bias-model) as their control points over time."""
+    splines = [(result.get("gyroscope_bias_spline"), "gyroscope [mrad/s]", "-"),
+               (result.get("accelerometer_bias_spline"), "accelerometer [mm/s²]", "--")]
+    if not all(spline for spline, _, _ in splines):
+        positions = np.arange(3)
+        axis.bar(positions - 0.2, 1e3 * np.array(result["gyroscope_bias"]), 0.4, label="gyroscope [mrad/s]")
+        axis.bar(positions + 0.2, 1e3 * np.array(result["accelerometer_bias"]), 0.4, label="accelerometer [mm/s²]")
+        axis.set_xticks(positions)
+        axis.set_xticklabels(AXES)
+        axis.set_title("estimated biases (IMU frame)")
+    else:
+        # A linear spline's control point m is its value at the knot t0 + m·dt.
+        for spline, name, style in splines:
+            points = 1e3 * np.array(spline["control_points"])
+            times = 1e-9 * (spline["t0_ns"] + spline["dt_ns"] * np.arange(len(points)) - result["t_min_ns"])
+            for a in range(3):
+                axis.plot(times, points[:, a], style, color=f"C{a}", label=f"{name} {AXES[a]}")
+        axis.set_xlabel("time [s]")
+        axis.set_title("estimated bias splines (IMU frame)")
+    axis.axhline(0.0, color="k", linewidth=0.6)
+    axis.legend(fontsize="small")
+    axis.grid(True, axis="y", alpha=0.3)
 
 
 def main(argv):
