@@ -37,7 +37,7 @@ if(NOT LIESPLINE_FLATTEN)
   add_compile_definitions(LIESPLINE_NO_FLATTEN)
 endif()
 if(LIESPLINE_NATIVE)
-  add_compile_options(-march=native)  # links the shared Ceres (src/CMakeLists.txt says why)
+  add_compile_options(-march=native)  # and links the shared Ceres (cmake/NativeCeres.cmake says why)
 endif()
 
 # ---- core: header-only, Eigen alone ----

@@ -355,9 +355,10 @@ void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, st
 /// applied, as ceres::Covariance has it), marginalised over the rest: with the blocks ordered
 /// t (the trajectory, the biases and gravity), c (T_c_i and τ_c of every camera),
 ///   Σ_cc = S⁻¹,   S = H_cc − H_ct·H_tt⁻¹·H_tc   (the Schur complement),
-/// where H_tt is sparse (a residual touches K consecutive control points, plus a few bias and
-/// gravity columns, which the fill-reducing ordering puts last) and its Cholesky factor is cheap.
-/// Equal to the QR's Σ up to round-off.
+/// with a sparse Cholesky factor of H_tt (a residual touches K consecutive control points, plus a
+/// few bias and gravity columns, which the fill-reducing ordering puts last). Equal to the QR's Σ
+/// up to round-off; the cross-check, slower than the QR since a frame is a 7-row block
+/// (docs/benchmarks.md).
 void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x,
                                  std::vector<CalibratedCamera>& cameras) {
   std::vector<double*> blocks;

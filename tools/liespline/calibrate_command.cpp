@@ -495,10 +495,10 @@ void add_calibrate_command(CLI::App& app) {
       "Conventions (Kalibr's): T_cam_imu maps IMU-frame points into the camera frame; timeshift_cam_imu is\n"
       "t_imu = t_cam + timeshift_cam_imu [s]; T_cn_cnm1 maps camera n-1's frame into camera n's. The world is\n"
       "the target frame; gravity is estimated (|g| = 9.81 m/s^2), with the gyroscope and accelerometer\n"
-      "biases (--bias-model); intrinsics are held fixed. In the JSON report quaternions are x, y, z, w and every transform\n"
-      "is given as translation, quaternion and 4x4 matrix; sigma of T_cam_imu is of its tangent (rho [m],\n"
-      "phi [rad]) at T_cam_imu * Exp(rho, phi). A progress line per solver iteration goes to stderr when it\n"
-      "is a terminal (not with --quiet); warnings go to stderr always.");
+      "biases (--bias-model); intrinsics are held fixed. In the JSON report quaternions are x, y, z, w\n"
+      "and every transform is given as translation, quaternion and 4x4 matrix; sigma of T_cam_imu is of\n"
+      "its tangent (rho [m], phi [rad]) at T_cam_imu * Exp(rho, phi). A progress line per solver\n"
+      "iteration goes to stderr when it is a terminal (not with --quiet); warnings go to stderr always.");
   cal->callback([o] { run_calibrate(*o); });
 }
 

@@ -24,7 +24,8 @@
 //     starts at the constant start value;
 //  4. one Levenberg–Marquardt solve of everything: corner residuals (one batch block per camera
 //     frame, Huber per corner), gyroscope/accelerometer residuals (one batch block per knot
-//     interval) and, for random-walk biases, the random-walk prior; re-solved (at most kMaxCalibrationSolves times) while τ_c moves frames across knots;
+//     interval) and, for random-walk biases, the random-walk prior; re-solved (at most
+//     kMaxCalibrationSolves times) while τ_c moves frames across knots;
 //  5. T_c_i and τ_c with their posterior σ: ceres::Covariance (SPARSE_QR), or the inverse of the
 //     Gauss–Newton information of the calibration blocks marginalised over the rest.
 //
