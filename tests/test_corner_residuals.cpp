@@ -87,9 +87,9 @@ struct CornerScene {
     imu_pose = trajectory_pose<Residual, Model>(blocks, u + moved * at.inv_dt, at.inv_dt);
   }
 
-  /// A corner the camera sees at p_c ≈ (0.15, −0.1, 1) m (± 5 cm), measured at `measured`.
-  Residual corner(std::mt19937& rng, const Eigen::Vector2d& measured, double row = kRow) const {
-    const Eigen::Vector3d p_c = Eigen::Vector3d(0.15, -0.1, 1.0) + 0.05 * test::random_vector<Eigen::Vector3d>(rng);
+  /// A corner the camera sees at p_c ≈ (0.15, −0.1, 1) m (± spread), measured at `measured`.
+  Residual corner(std::mt19937& rng, const Eigen::Vector2d& measured, double row = kRow, double spread = 0.05) const {
+    const Eigen::Vector3d p_c = Eigen::Vector3d(0.15, -0.1, 1.0) + spread * test::random_vector<Eigen::Vector3d>(rng);
     const Eigen::Vector3d corner =
         (fixed.world_from_target.inverse() * imu_pose * fixed.camera_from_imu.inverse()).act(p_c);
     return Residual(at, corner, measured, random_weight<2>(rng), fixed, row);
@@ -208,40 +208,75 @@ TEST(CornerResidual, RollingShutterRowsInOneBlockEachHaveTheirTime) {
   expect_frame_block_equals_corner_blocks<kRollingShutter>();
 }
 
-// A frame as one CornerFrameCostFunction of 7 rows: the cost, gradient and Gauss–Newton matrix of
-// one analytic block per corner with Ceres' Huber loss on each (its corrector: √ρ′·J for ρ″ ≤ 0),
-// with some corners beyond the Huber scale and some inside, for both pose models.
-template <class Model>
-void expect_compressed_frame_equals_corner_blocks() {
-  using Scene = CornerScene<Model, DoubleSphereCamera, kCalibration>;
+// A frame as one CornerFrameCostFunction of 7 rows (7 + P with the P intrinsics estimated): the
+// cost, gradient and Gauss–Newton matrix of one analytic block per corner with Ceres' Huber loss
+// on each (its corrector: √ρ′·J for ρ″ ≤ 0), with some corners beyond the Huber scale and some
+// inside, for both pose models. With the intrinsics held constant (the calibration's default),
+// the frame leaves their rows out and the rest is unchanged. One frame does not determine the
+// intrinsics and its pose together (a plane seen once), so its A is near singular there.
+constexpr CameraResidualOptions kCalibrationWithIntrinsics{.estimate_intrinsics = true};
+
+template <class Model, CameraResidualOptions Options>
+void expect_compressed_frame_equals_corner_blocks(bool intrinsics_constant) {
+  using Scene = CornerScene<Model, DoubleSphereCamera, Options>;
   using Residual = typename Scene::Residual;
   std::mt19937 rng(59);
   const Scene scene(rng, 0.5, 0.3);
   std::vector<Residual> corners;
+  // With the intrinsics, corners over much of the image (± 0.4 m at 1 m), as a target fills it:
+  // a clump determines the intrinsics and the pose together too poorly (directions dropped).
+  const double spread = Options.estimate_intrinsics ? 0.4 : 0.05;
   for (int n = 0; n < 20; ++n) {
-    corners.push_back(scene.corner(rng, Eigen::Vector2d(255, 255) + test::random_vector<Eigen::Vector2d>(rng, 40.0)));
+    corners.push_back(scene.corner(rng, Eigen::Vector2d(255, 255) + test::random_vector<Eigen::Vector2d>(rng, 40.0),
+                                   Scene::kRow, spread));
   }
-  const double huber_scale = 30.0;  // against residuals of up to ~60 (random weights, ~40 px): both sides
+  const bool with_intrinsics = Options.estimate_intrinsics && !intrinsics_constant;
+  const CornerFrameCostFunction<Residual> frame_block(corners, nullptr, with_intrinsics);
+  EXPECT_EQ(frame_block.num_residuals(), with_intrinsics ? 7 + DoubleSphereCamera::kParameterCount : 7);
+  // The Huber scale at the median residual norm (in ρ's units, the squared norm): half of the
+  // corners on each side.
+  std::vector<double> norms;
+  for (const Residual& r : corners) {
+    Eigen::Vector2d e;
+    const auto p = scene.blocks.pointers();
+    r(p.data(), e.data());
+    norms.push_back(e.norm());
+  }
+  std::nth_element(norms.begin(), norms.begin() + 10, norms.end());
+  const double huber_scale = norms[10];
   ceres::HuberLoss huber(huber_scale);
   const auto normal_equations = [&](bool compressed, ceres::LossFunction* loss) {
     return test::problem_normal_equations(scene.blocks, [&](ceres::Problem& problem, const std::vector<double*>& pointers) {
       if (compressed) {
-        problem.AddResidualBlock(new CornerFrameCostFunction<Residual>(corners, loss), nullptr, pointers);
+        problem.AddResidualBlock(new CornerFrameCostFunction<Residual>(corners, loss, with_intrinsics), nullptr, pointers);
       } else {
         for (const Residual& r : corners) problem.AddResidualBlock(make_analytic_cost_function(r).release(), loss, pointers);
       }
+      if constexpr (Options.estimate_intrinsics) {
+        if (intrinsics_constant) problem.SetParameterBlockConstant(pointers[Residual::kIntrinsicsBlock]);
+      }
     });
   };
+  // The columns compared: all, or all but the intrinsics' when they are held constant.
+  std::vector<Eigen::Index> columns;
+  for (int i = 0; i < Residual::Layout::tangent_size; ++i) {
+    bool intrinsic = false;
+    if constexpr (Options.estimate_intrinsics) {
+      const int first = Residual::Layout::tangent_offsets[Residual::kIntrinsicsBlock];
+      intrinsic = i >= first && i < first + DoubleSphereCamera::kParameterCount;
+    }
+    if (!(intrinsic && intrinsics_constant)) columns.push_back(i);
+  }
   for (ceres::LossFunction* loss : {static_cast<ceres::LossFunction*>(nullptr), static_cast<ceres::LossFunction*>(&huber)}) {
     const test::NormalEquations per_corner = normal_equations(false, loss);
     const test::NormalEquations frame = normal_equations(true, loss);
     const std::string what = loss ? "Huber" : "no loss";
     EXPECT_NEAR(frame.cost, per_corner.cost, 1e-12 * per_corner.cost) << what;
+    const Eigen::VectorXd g = per_corner.gradient(columns), g_frame = frame.gradient(columns);
+    const Eigen::MatrixXd H = per_corner.information(columns, columns), H_frame = frame.information(columns, columns);
     // Round-off relative to the largest entry: entries that cancel to near zero have no digits to compare.
-    EXPECT_TRUE(test::matrices_near(frame.gradient, per_corner.gradient, 1e-9,
-                                    1e-12 * per_corner.gradient.cwiseAbs().maxCoeff())) << what;
-    EXPECT_TRUE(test::matrices_near(frame.information, per_corner.information, 1e-9,
-                                    1e-12 * per_corner.information.cwiseAbs().maxCoeff())) << what;
+    EXPECT_TRUE(test::matrices_near(g_frame, g, 1e-9, 1e-12 * g.cwiseAbs().maxCoeff())) << what;
+    EXPECT_TRUE(test::matrices_near(H_frame, H, 1e-9, 1e-12 * H.cwiseAbs().maxCoeff())) << what;
     if (loss) {
       int beyond = 0;
       for (const Residual& r : corners) {
@@ -257,8 +292,37 @@ void expect_compressed_frame_equals_corner_blocks() {
 }
 
 TEST(CornerResidual, CompressedFrameHasTheNormalEquationsOfItsCorners) {
-  expect_compressed_frame_equals_corner_blocks<SplitPoseModel<4>>();
-  expect_compressed_frame_equals_corner_blocks<SE3PoseModel<5>>();
+  expect_compressed_frame_equals_corner_blocks<SplitPoseModel<4>, kCalibration>(false);
+  expect_compressed_frame_equals_corner_blocks<SE3PoseModel<5>, kCalibration>(false);
+}
+
+TEST(CornerResidual, CompressedFrameWithIntrinsicsHasTheNormalEquationsOfItsCorners) {
+  expect_compressed_frame_equals_corner_blocks<SplitPoseModel<4>, kCalibrationWithIntrinsics>(false);
+  expect_compressed_frame_equals_corner_blocks<SE3PoseModel<5>, kCalibrationWithIntrinsics>(false);
+  expect_compressed_frame_equals_corner_blocks<SplitPoseModel<4>, kCalibrationWithIntrinsics>(true);
+}
+
+// A frame built without the intrinsics' rows refuses to give their Jacobian (it would be wrong),
+// so a problem that does not hold them constant fails instead of ignoring them.
+TEST(CornerResidual, CompressedFrameWithoutIntrinsicRowsRefusesTheirJacobian) {
+  using Scene = CornerScene<SplitPoseModel<4>, DoubleSphereCamera, kCalibrationWithIntrinsics>;
+  using Residual = Scene::Residual;
+  std::mt19937 rng(61);
+  const Scene scene(rng, 0.5, 0.3);
+  std::vector<Residual> corners;
+  for (int n = 0; n < 5; ++n) corners.push_back(scene.corner(rng, Eigen::Vector2d(250.0 + n, 260.0 - n)));
+  const CornerFrameCostFunction<Residual> frame(corners, nullptr, false);
+  const auto p = scene.blocks.pointers();
+  std::vector<std::vector<double>> storage;
+  std::vector<double*> jacobians;
+  for (int size : frame.parameter_block_sizes()) {
+    storage.emplace_back(static_cast<std::size_t>(7 * size));
+    jacobians.push_back(storage.back().data());
+  }
+  double r[7];
+  EXPECT_FALSE(frame.Evaluate(p.data(), r, jacobians.data()));
+  jacobians[Residual::kIntrinsicsBlock] = nullptr;
+  EXPECT_TRUE(frame.Evaluate(p.data(), r, jacobians.data()));
 }
 
 // A corner behind the camera is refused (Ceres rejects the step), never a NaN residual.

@@ -174,22 +174,35 @@ class CornerResidual
     return true;
   }
 
-  /// For CornerFrameCostFunction (corner_frame.hpp; T_c_i and τ_c estimated, nothing else): the
-  /// weighted residual e and its Jacobian N = W·Π·R_c_i·[𝟙, −p_i∧] with respect to a rigid motion
-  /// ξ = (ρ, φ) of the IMU-frame point, ∂p_i = ρ + φ × p_i, at the trajectory's kinematics k.
-  bool point_motion_jacobian(const PoseKinematics<double>& k, const double* const* p, Eigen::Vector2d& e,
-                             Eigen::Matrix<double, 2, 6>& N) const
+  /// The intrinsics columns of a compressed frame (CornerFrameCostFunction): their count when
+  /// estimated, else 0.
+  static constexpr int kFrameIntrinsics = Options.estimate_intrinsics ? Camera::kParameterCount : 0;
+
+  /// For CornerFrameCostFunction (corner_frame.hpp; T_c_i and τ_c estimated, the intrinsics
+  /// optionally, nothing else): the weighted residual e and its Jacobian
+  ///   N = [W·Π·R_c_i·[𝟙, −p_i∧],  W·∂π/∂θ]
+  /// with respect to a rigid motion ξ = (ρ, φ) of the IMU-frame point, ∂p_i = ρ + φ × p_i, and,
+  /// for Columns = 6 + kFrameIntrinsics > 6, the intrinsics θ; at the trajectory's kinematics k.
+  template <int Columns>
+  bool frame_jacobian(const PoseKinematics<double>& k, const double* const* p, Eigen::Vector2d& e,
+                      Eigen::Matrix<double, 2, Columns>& N) const
     requires(Options.estimate_extrinsics && Options.estimate_time_offset && !Options.estimate_target_pose &&
-             !Options.estimate_intrinsics && !Options.estimate_line_delay)
+             !Options.estimate_line_delay && (Columns == 6 || Columns == 6 + kFrameIntrinsics))
   {
     const SE3d T_ci = camera_from_imu<double>(p);
     const Eigen::Vector3d p_i = imu_point(k, world_from_target_.act(corner_));
     Eigen::Vector2d pixel;
     Eigen::Matrix<double, 2, 3> d_pixel_d_point;
-    if (!Camera::project(intrinsics_, T_ci.act(p_i), &pixel, &d_pixel_d_point)) return false;
+    Eigen::Matrix<double, 2, Camera::kParameterCount> d_pixel_d_intrinsics;
+    if (!Camera::project(intrinsics<double>(p), T_ci.act(p_i), &pixel, &d_pixel_d_point,
+                         Columns > 6 ? &d_pixel_d_intrinsics : nullptr)) {
+      return false;
+    }
     e = this->W_ * (pixel - measured_);
     const Eigen::Matrix<double, 2, 3> D = this->W_ * d_pixel_d_point * T_ci.rotation().matrix();
-    N << D, -D * SO3d::hat(p_i);
+    N.template leftCols<3>() = D;
+    N.template middleCols<3>(3) = -D * SO3d::hat(p_i);
+    if constexpr (Columns > 6) N.template rightCols<Columns - 6>() = this->W_ * d_pixel_d_intrinsics;
     return true;
   }
 
