@@ -174,6 +174,51 @@ TEST(CameraImuCalibration, PerturbedStartValuesGiveTheSameResult) {
 
 // The truth is only approximately a point of the model (the spline cannot follow the simulated
 // motion exactly), so the reference is a solve started at the true T_c_i and τ_c.
+// The intrinsics estimated with the rest, from start values off by what a datasheet or a
+// nominal lens might leave (focal lengths ±8 %, principal point 2 px, ξ and α by a few
+// hundredths), each more than 3σ off: every intrinsic, T_c_i and τ_c within 3σ of the truth, and
+// the reprojection RMS back at the corner noise. (The σ of the focal lengths, ~3 px of 190 on the
+// 10 s recording, is large because ξ and the focal length trade off where the target is seen.)
+TEST(CameraImuCalibration, EstimatedIntrinsicsRecoverTheTruthFromPerturbedValues) {
+  CameraImuCalibrationInput input = default_input();
+  const auto& truth = recording().cameras;
+  ASSERT_EQ(truth.front().intrinsics.kind, CameraModelKind::kDoubleSphere);  // xi, alpha, fu, fv, pu, pv
+  // On the short recording the planar poses through focal lengths 8 % off are too distorted for
+  // the angular speeds to determine τ_c (correlation peak 0.36 < 0.5: refused); 2 % is fine there.
+  const double f = kShort ? 0.02 : 0.08, k = kShort ? 1.0 / 3.0 : 1.0;
+  const std::vector<double> offset = {0.06 * k, -0.03 * k, 0.0, 0.0, 2.0, -1.5};
+  const std::vector<double> scale = {1.0, 1.0, 1.0 + f, 1.0 - f, 1.0, 1.0};
+  for (auto& camera : input.cameras) {
+    for (std::size_t i = 0; i < offset.size(); ++i) {
+      camera.intrinsics.parameters[i] = camera.intrinsics.parameters[i] * scale[i] + offset[i];
+    }
+  }
+  CameraImuCalibrationOptions options;
+  options.estimate_intrinsics = true;
+  const CameraImuCalibrationResult result = calibrate_camera_imu(input, options);
+  EXPECT_TRUE(result.converged) << result.termination;
+  expect_within_three_sigma(result, "estimated intrinsics");
+  for (std::size_t c = 0; c < truth.size(); ++c) {
+    const CalibratedCamera& camera = result.cameras[c];
+    ASSERT_TRUE(camera.intrinsics_sigma.has_value()) << "camera " << c;
+    ASSERT_EQ(camera.intrinsics.parameters.size(), truth[c].intrinsics.parameters.size());
+    std::cout << "camera " << c << " intrinsics error / sigma:";
+    for (std::size_t i = 0; i < truth[c].intrinsics.parameters.size(); ++i) {
+      const double error = camera.intrinsics.parameters[i] - truth[c].intrinsics.parameters[i];
+      const double sigma = (*camera.intrinsics_sigma)[i];
+      std::cout << " " << error << " / " << sigma;
+      EXPECT_LE(std::abs(error), 3.0 * sigma) << "camera " << c << " parameter " << i;
+      // Perturbed by more than 3σ, so the estimate moved (not just the start within its σ); the
+      // short recording's σ are ~3× larger.
+      if (!kShort) EXPECT_GT(std::abs(input.cameras[c].intrinsics.parameters[i] - truth[c].intrinsics.parameters[i]), 3.0 * sigma)
+          << "camera " << c << " parameter " << i;
+    }
+    std::cout << "\n";
+    EXPECT_NEAR(camera.reprojection_rms_px, 0.5, 0.05) << "camera " << c;
+  }
+  for (const FitWarning& w : result.warnings) ADD_FAILURE() << "unexpected warning: " << w.message;
+}
+
 TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {
   if (kShort) GTEST_SKIP() << kReleaseOnly;
   CameraImuCalibrationInput input = default_input();

@@ -366,6 +366,48 @@ TEST_F(CliCalibrate, RandomWalkBiasesAreReportedAsSplines) {
   }
 }
 
+// --estimate-intrinsics from a camchain whose intrinsics are off (focal lengths ±2 %, principal
+// point 2 px): camchain-imucam.yaml carries the estimate, within 3σ of the truth (the simulated
+// camchain), and the reports give every parameter with its σ. (That the estimate moves from a
+// start beyond 3σ is test_camera_imu_calibration's check, on a longer recording: on this 6 s one
+// a focal length 8 % off distorts the planar poses until camera 1's angular speeds no longer
+// determine τ_c, which the initialisation refuses, asking for a start value.)
+TEST_F(CliCalibrate, EstimatedIntrinsicsAreWrittenWithTheirSigma) {
+  const fs::path rec = copy_recording(), out = dir_ / "out.yaml", report = dir_ / "report.json";
+  const io::KalibrCamchain truth = io::read_kalibr_camchain(rec / "camchain.yaml");
+  io::KalibrCamchain start = truth;
+  for (io::KalibrCamera& camera : start.cameras) {
+    ASSERT_EQ(camera.intrinsics.kind, CameraModelKind::kDoubleSphere);  // xi, alpha, fu, fv, pu, pv
+    camera.intrinsics.parameters[2] *= 1.02;
+    camera.intrinsics.parameters[3] *= 0.98;
+    camera.intrinsics.parameters[4] += 2.0;
+  }
+  {
+    std::ofstream file(rec / "camchain-off.yaml");
+    io::write_kalibr_camchain(file, start);
+  }
+  const test::ToolRun r = run(inputs(rec, "corners.csv", "camchain-off.yaml") + " --estimate-intrinsics --out " +
+                              quoted(out) + " --report-json " + quoted(report));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("intrinsics (estimated, ds-none): xi "), std::string::npos) << r.out;
+  const io::KalibrCamchain ours = io::read_kalibr_camchain(out);
+  const nlohmann::json json = nlohmann::json::parse(read_text(report));
+  EXPECT_EQ(json["options"]["estimate_intrinsics"], true);
+  ASSERT_EQ(ours.cameras.size(), truth.cameras.size());
+  for (std::size_t c = 0; c < truth.cameras.size(); ++c) {
+    const auto& estimate = ours.cameras[c].intrinsics.parameters;
+    const nlohmann::json& intrinsics = json["result"]["cameras"][c]["intrinsics"];
+    EXPECT_EQ(intrinsics["camera_model"], "ds");
+    ASSERT_EQ(intrinsics["sigma"].size(), estimate.size()) << "camera " << c;
+    for (std::size_t i = 0; i < estimate.size(); ++i) {
+      const double sigma = intrinsics["sigma"][i].get<double>();
+      const double truth_i = truth.cameras[c].intrinsics.parameters[i];
+      EXPECT_LE(std::abs(estimate[i] - truth_i), 3.0 * sigma) << "camera " << c << " parameter " << i;
+      EXPECT_DOUBLE_EQ(intrinsics["parameters"][i].get<double>(), estimate[i]) << "camera " << c << " parameter " << i;
+    }
+  }
+}
+
 // One more solve (without the covariance) for two checks: a corner sigma 5x below the corners'
 // 0.5 px gives the result a warning per camera, printed on stderr with --quiet too; and when the
 // figures cannot be drawn (after the solve), none of the outputs is written.
@@ -407,6 +449,7 @@ TEST_F(CliCalibrate, HelpShowsTheLibrarysDefaults) {
   EXPECT_DOUBLE_EQ(shown_number(help, "--max-time-offset"), defaults.max_time_offset_s);
   EXPECT_EQ(shown_number(help, "--min-frames"), defaults.min_frames);
   EXPECT_EQ(shown_default(help, "--covariance"), on_off(defaults.compute_covariance));
+  EXPECT_EQ(shown_default(help, "--estimate-intrinsics"), on_off(defaults.estimate_intrinsics));
   EXPECT_EQ(shown_number(help, "--threads"), defaults.threads);
   EXPECT_EQ(shown_number(help, "--max-iterations"), defaults.max_iterations);
   EXPECT_NE(help.find("--no-huber"), std::string::npos);

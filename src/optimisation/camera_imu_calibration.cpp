@@ -1,6 +1,7 @@
 // The camera–IMU calibration problem (camera_imu_calibration.hpp): initialisation from the
 // planar poses and angular rates, then one joint Ceres problem over the split spline of order
-// kCalibrationOrder, the cameras' T_c_i and τ_c, gravity and constant IMU biases.
+// kCalibrationOrder, the cameras' T_c_i, τ_c and (optionally) intrinsics, gravity and the IMU
+// biases.
 
 #include "liespline/optimisation/camera_imu_calibration.hpp"
 
@@ -249,6 +250,10 @@ CalibrationUnknowns start_values(const CameraImuCalibrationInput& input, const C
   };
   x.gyroscope_bias = bias(starts.front().gyroscope_bias);
   x.accelerometer_bias = bias(Eigen::Vector3d::Zero());
+  for (const CalibrationCamera& camera : input.cameras) {
+    x.intrinsics.push_back(Eigen::Map<const Eigen::VectorXd>(camera.intrinsics.parameters.data(),
+                                                             Eigen::Index(camera.intrinsics.parameters.size())));
+  }
   for (const CameraStart& s : starts) {
     x.camera_from_imu.push_back(s.camera_from_imu.parameters());
     x.tau0_s.push_back(s.time_offset_s);
@@ -315,15 +320,23 @@ std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& r
                                     " ms is at its bound (max_time_offset_s " + fixed(options.max_time_offset_s, 3) +
                                     " s): the true offset may be larger; raise the bound"});
     }
-    if (options.compute_covariance && (!camera.camera_from_imu_sigma || !camera.time_offset_sigma_s)) {
+    if (options.compute_covariance && (!camera.camera_from_imu_sigma || !camera.time_offset_sigma_s ||
+                                       (options.estimate_intrinsics && !camera.intrinsics_sigma))) {
       warnings.push_back({name, name + ": no posterior sigma: the problem is rank deficient at the solution, some "
-                                    "unknown is not determined by the data (too little rotation or acceleration)"});
+                                    "unknown is not determined by the data (too little rotation or acceleration, or, "
+                                    "with estimated intrinsics, too few views of the target across the image)"});
     }
   }
   return warnings;
 }
 
-/// Σ of T_c_i and τ_c per camera from ceres::Covariance (a sparse QR of the whole Jacobian).
+void set_intrinsics_sigma(const Eigen::VectorXd& variances, CalibratedCamera& camera) {
+  const Eigen::VectorXd sigma = variances.cwiseMax(0.0).cwiseSqrt();
+  camera.intrinsics_sigma = std::vector<double>(sigma.data(), sigma.data() + sigma.size());
+}
+
+/// Σ of T_c_i, τ_c and estimated intrinsics per camera from ceres::Covariance (a sparse QR of the
+/// whole Jacobian).
 void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, std::vector<CalibratedCamera>& cameras) {
   ceres::Covariance::Options covariance_options;
   covariance_options.algorithm_type = ceres::SPARSE_QR;
@@ -333,6 +346,8 @@ void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, st
     if (!problem.HasParameterBlock(x.camera_from_imu[c].data())) continue;
     blocks.emplace_back(x.camera_from_imu[c].data(), x.camera_from_imu[c].data());
     blocks.emplace_back(&x.delta_tau_s[c], &x.delta_tau_s[c]);
+    if (!problem.IsParameterBlockConstant(x.intrinsics[c].data()))
+      blocks.emplace_back(x.intrinsics[c].data(), x.intrinsics[c].data());
   }
   if (!covariance.Compute(blocks, &problem)) return;  // rank-deficient: left unset
   for (std::size_t c = 0; c < cameras.size(); ++c) {
@@ -348,12 +363,19 @@ void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, st
         variance >= 0.0) {
       cameras[c].time_offset_sigma_s = std::sqrt(variance);
     }
+    const Eigen::Index n = x.intrinsics[c].size();
+    Eigen::MatrixXd C_intrinsics(n, n);  // symmetric: the storage order does not matter
+    if (!problem.IsParameterBlockConstant(x.intrinsics[c].data()) &&
+        covariance.GetCovarianceBlock(x.intrinsics[c].data(), x.intrinsics[c].data(), C_intrinsics.data()) &&
+        C_intrinsics.allFinite()) {
+      set_intrinsics_sigma(C_intrinsics.diagonal(), cameras[c]);
+    }
   }
 }
 
 /// The same Σ from the Gauss–Newton information H = JᵀJ at the solution (the robust loss
 /// applied, as ceres::Covariance has it), marginalised over the rest: with the blocks ordered
-/// t (the trajectory, the biases and gravity), c (T_c_i and τ_c of every camera),
+/// t (the trajectory, the biases and gravity), c (T_c_i, τ_c and estimated intrinsics of every camera),
 ///   Σ_cc = S⁻¹,   S = H_cc − H_ct·H_tt⁻¹·H_tc   (the Schur complement),
 /// with a sparse Cholesky factor of H_tt (a residual touches K consecutive control points, plus a
 /// few bias and gravity columns, which the fill-reducing ordering puts last). Equal to the QR's Σ
@@ -377,10 +399,11 @@ void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x
   for (double* b : x.accelerometer_bias.estimated_blocks()) add(b);
   add(x.gravity.data());
   const int marginalised = tangent;
-  std::vector<int> extrinsics(cameras.size(), -1), time_offset(cameras.size(), -1);
+  std::vector<int> extrinsics(cameras.size(), -1), time_offset(cameras.size(), -1), intrinsics(cameras.size(), -1);
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     extrinsics[c] = add(x.camera_from_imu[c].data());
     time_offset[c] = add(&x.delta_tau_s[c]);
+    intrinsics[c] = add(x.intrinsics[c].data());
   }
   const int calibration = tangent - marginalised;
 
@@ -408,6 +431,9 @@ void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x
     const int e = extrinsics[c] - marginalised, tau = time_offset[c] - marginalised;
     if (extrinsics[c] >= 0) cameras[c].camera_from_imu_sigma = Sigma.diagonal().segment<6>(e).cwiseSqrt();
     if (time_offset[c] >= 0) cameras[c].time_offset_sigma_s = std::sqrt(Sigma(tau, tau));
+    if (intrinsics[c] >= 0) {
+      set_intrinsics_sigma(Sigma.diagonal().segment(intrinsics[c] - marginalised, x.intrinsics[c].size()), cameras[c]);
+    }
   }
 }
 
@@ -461,6 +487,9 @@ void finish_calibration(const CameraImuCalibrationInput& input, const CameraImuC
   for (std::size_t c = 0; c < result.cameras.size(); ++c) {
     result.cameras[c].camera_from_imu = SE3d::from_parameters_projected(x.camera_from_imu[c]);
     result.cameras[c].time_offset_s = x.tau0_s[c] + x.delta_tau_s[c];
+    result.cameras[c].intrinsics = input.cameras[c].intrinsics;
+    const Eigen::VectorXd& estimate = x.intrinsics[c];
+    result.cameras[c].intrinsics.parameters.assign(estimate.data(), estimate.data() + estimate.size());
   }
   result.gyroscope_bias = x.gyroscope_bias.result(result.gyroscope_bias_spline);
   result.accelerometer_bias = x.accelerometer_bias.result(result.accelerometer_bias_spline);

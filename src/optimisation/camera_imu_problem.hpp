@@ -48,6 +48,11 @@ using CalibrationGyroscope = GyroscopeResidual<Model, ResidualOptions{.bias_orde
 template <class Model>
 using CalibrationAccelerometer =
     AccelerometerResidual<Model, ResidualOptions{.bias_order = kBiasSplineOrder, .estimate_gravity = true}>;
+/// A corner of the calibration: T_c_i, the intrinsics and τ_c are blocks; the problem holds the
+/// intrinsics constant unless CameraImuCalibrationOptions::estimate_intrinsics, so that one type
+/// serves both (the frame's rows follow: residual_stream.hpp).
+template <class Model, class Camera>
+using CalibrationCorner = CornerResidual<Model, Camera, CameraResidualOptions{.estimate_intrinsics = true}>;
 
 /// A camera frame with its target pose from the planar-pose step.
 struct PosedFrame {
@@ -72,6 +77,7 @@ struct CalibrationUnknowns {
   std::vector<Eigen::Vector4d> rotations;  // SO3 control points [q]
   std::vector<Eigen::Vector3d> positions;
   std::vector<Eigen::Matrix<double, 7, 1>> camera_from_imu;  // per camera [q, t]
+  std::vector<Eigen::VectorXd> intrinsics;                   // per camera, Kalibr's order
   std::vector<double> tau0_s, delta_tau_s;                   // τ_c = τ0 + δτ; frames placed at t + τ0
   BiasBlocks gyroscope_bias, accelerometer_bias;  // constant or random-walk splines (bias_blocks.hpp)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
@@ -113,7 +119,7 @@ void finish_calibration(const CameraImuCalibrationInput& input, const CameraImuC
 template <class Model, class Camera>
 struct FrameBlock {
   int camera;
-  std::vector<CornerResidual<Model, Camera>> corners;
+  std::vector<CalibrationCorner<Model, Camera>> corners;
   std::vector<double*> blocks;
   const io::CornerFrame* frame = nullptr;  // its corners in the order of `corners`
 };
@@ -136,6 +142,10 @@ class CalibrationProblem {
     add_imu();
     for (std::size_t c = 0; c < input_.cameras.size(); ++c) {
       cameras[c].frames_used = cameras[c].frames_outside = cameras[c].corners = 0;
+      // Before the frames: whether it is constant decides their rows (residual_stream.hpp).
+      Eigen::VectorXd& intrinsics = x_.intrinsics[c];
+      problem_->AddParameterBlock(intrinsics.data(), static_cast<int>(intrinsics.size()));
+      if (!options_.estimate_intrinsics) problem_->SetParameterBlockConstant(intrinsics.data());
       visit_camera_model(input_.cameras[c].intrinsics.kind, [&]<class Camera>() {
         if constexpr (Cameras::template contains<Camera>) add_camera<Camera>(int(c), cameras[c]);
         else throw InvalidArgument("camera-IMU calibration: this problem is not compiled for camera " + std::to_string(c) + "'s model");
@@ -261,6 +271,7 @@ class CalibrationProblem {
       f.frame = posed.frame;
       x_.append_trajectory(at.index, true, true, f.blocks);
       f.blocks.push_back(x_.camera_from_imu[c].data());
+      f.blocks.push_back(x_.intrinsics[c].data());
       f.blocks.push_back(&x_.delta_tau_s[c]);
       costs_.add(*problem_, f.corners, f.blocks, options_.huber ? &huber_ : nullptr);
       ++out.frames_used;

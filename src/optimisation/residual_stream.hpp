@@ -39,7 +39,14 @@ struct AnalyticBlocks {
            ceres::LossFunction* loss) const {
     if (grouping == ResidualBlocks::kPerSegment) {
       if constexpr (CompressibleCornerResidual<Residual>) {
-        problem.AddResidualBlock(new CornerFrameCostFunction<Residual>(residuals, loss), nullptr, blocks);
+        // Rows for the intrinsics only where they are estimated: a block the problem holds
+        // constant (before the frames are added) keeps the frame at 7 rows.
+        bool with_intrinsics = false;
+        if constexpr (Residual::kFrameIntrinsics > 0) {
+          double* intrinsics = blocks[Residual::kIntrinsicsBlock];
+          with_intrinsics = !(problem.HasParameterBlock(intrinsics) && problem.IsParameterBlockConstant(intrinsics));
+        }
+        problem.AddResidualBlock(new CornerFrameCostFunction<Residual>(residuals, loss, with_intrinsics), nullptr, blocks);
       } else {
         problem.AddResidualBlock(new SegmentBatchCostFunction<Residual>(residuals, loss), nullptr, blocks);
       }

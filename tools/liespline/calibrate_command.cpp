@@ -96,6 +96,18 @@ json se3_json(const SE3d& T) {
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
+/// The camera's intrinsics: model names, parameter names and values (Kalibr's order), and their σ.
+json intrinsics_json(const CalibratedCamera& c) {
+  const CameraIntrinsics& k = c.intrinsics;
+  json names = json::array();
+  for (std::size_t i = 0; i < k.parameters.size(); ++i) names.push_back(parameter_names_text(k.kind, int(i), int(i) + 1));
+  return {{"camera_model", std::string(camera_model_name(k.kind))},
+          {"distortion_model", std::string(distortion_model_name(k.kind))},
+          {"parameter_names", names},
+          {"parameters", k.parameters},
+          {"sigma", c.intrinsics_sigma ? json(*c.intrinsics_sigma) : json(nullptr)}};
+}
+
 json residual_rms_json(const SensorResidualRms& s) {
   return {{"sensor", s.sensor},
           {"unit", s.unit},
@@ -124,6 +136,7 @@ json result_json(const CameraImuCalibrationResult& r) {
                        {"time_offset_s", c.time_offset_s},
                        {"initial_time_offset_s", c.initial_time_offset_s},
                        {"time_offset_sigma_s", optional_number(c.time_offset_sigma_s)},
+                       {"intrinsics", intrinsics_json(c)},
                        {"frames", c.frames},
                        {"frames_used", c.frames_used},
                        {"frames_rejected", c.frames_rejected},
@@ -182,6 +195,7 @@ json options_json(const CameraImuCalibrationOptions& o) {
           {"min_excitation_rad_s", o.min_excitation_rad_s},
           {"bias_model", std::string(to_name(o.bias_model))},
           {"bias_knot_spacing_ns", o.bias_knot_spacing_ns},
+          {"estimate_intrinsics", o.estimate_intrinsics},
           {"threads", o.threads},
           {"max_iterations", o.max_iterations},
           {"function_tolerance", o.function_tolerance},
@@ -229,7 +243,17 @@ std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibra
     }
     out << "  timeshift_cam_imu [ms]: " << fixed(1e3 * cam.time_offset_s, 4);
     if (cam.time_offset_sigma_s) out << " +- " << fixed(1e3 * *cam.time_offset_sigma_s, 4) << " (1 sigma)";
-    out << " (t_imu = t_cam + timeshift)\n"
+    out << " (t_imu = t_cam + timeshift)\n";
+    if (o.calibration.estimate_intrinsics) {
+      out << "  intrinsics (estimated, " << camera_model_kind_name(cam.intrinsics.kind) << "):";
+      for (std::size_t i = 0; i < cam.intrinsics.parameters.size(); ++i) {
+        out << (i ? "," : "") << " " << parameter_names_text(cam.intrinsics.kind, int(i), int(i) + 1) << " "
+            << io::format_shortest(cam.intrinsics.parameters[i]);
+        if (cam.intrinsics_sigma) out << " +- " << io::format_shortest((*cam.intrinsics_sigma)[i]);
+      }
+      out << (cam.intrinsics_sigma ? " (1 sigma)\n" : " (sigma not available)\n");
+    }
+    out
         << "  start: rotation " << angle_axis_text(cam.initial_camera_from_imu.rotation().log())
         << ", translation [mm] " << triple(1e3 * cam.initial_camera_from_imu.translation(), 3)
         << ", timeshift [ms] " << fixed(1e3 * cam.initial_time_offset_s, 4) << "\n"
@@ -296,11 +320,12 @@ void write_corner_table(std::ostream& out, const CameraImuCalibrationResult& r) 
 // The CLI option behind a CameraImuCalibrationOptions field, for the library's InvalidFitOption
 // messages (the tool's validators catch most values before the library sees them).
 std::string cli_option_name(const std::string& option_path) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 10> kOptions = {{
+  static const std::array<std::pair<std::string_view, std::string_view>, 11> kOptions = {{
       {"model", "--model"},
       {"knot_spacing_ns", "--knot-spacing"},
       {"bias_model", "--bias-model"},
       {"bias_knot_spacing_ns", "--bias-knot-spacing"},
+      {"estimate_intrinsics", "--estimate-intrinsics"},
       {"pixel_sigma_px", "--pixel-sigma"},
       {"huber_scale", "--huber-scale"},
       {"min_frames", "--min-frames"},
@@ -363,10 +388,13 @@ void run_calibrate(CalibrateCommandOptions o) {
     std::fprintf(stderr, "liespline calibrate: warning: %s\n", w.message.c_str());
   }
 
-  // camchain-imucam.yaml, the JSON report and the figures: all of them or none.
+  // camchain-imucam.yaml, the JSON report and the figures: all of them or none. The chain is
+  // written with the intrinsics of the result (the estimate with --estimate-intrinsics).
   std::vector<io::CameraImuCalibration> calibrations;
-  for (const CalibratedCamera& c : result.cameras) {
-    calibrations.push_back({c.camera_from_imu, seconds_to_ns(c.time_offset_s)});
+  io::KalibrCamchain calibrated_chain = chain;
+  for (std::size_t c = 0; c < result.cameras.size(); ++c) {
+    calibrations.push_back({result.cameras[c].camera_from_imu, seconds_to_ns(result.cameras[c].time_offset_s)});
+    calibrated_chain.cameras[c].intrinsics = result.cameras[c].intrinsics;
   }
   json report;
   report["input"] = {{"target", o.target_path},     {"cams", o.cams_path},
@@ -378,7 +406,7 @@ void run_calibrate(CalibrateCommandOptions o) {
   report["options"] = options_json(options);
   report["result"] = result_json(result);
   OutputSet outputs;
-  io::write_kalibr_camchain_imucam(outputs.add(o.out_path), chain, calibrations);
+  io::write_kalibr_camchain_imucam(outputs.add(o.out_path), calibrated_chain, calibrations);
   if (o.report_json_path) outputs.add(*o.report_json_path) << report.dump(2) << "\n";
   if (o.plot_dir) {
     const std::filesystem::path dir(*o.plot_dir);
@@ -482,8 +510,11 @@ void add_calibrate_command(CLI::App& app) {
   cal->add_option("--bias-knot-spacing", o->bias_knot_spacing_s, "bias spline knot spacing [s]")
       ->check(seconds_duration())
       ->capture_default_str();
+  add_switch(cal, "--estimate-intrinsics", o->calibration.estimate_intrinsics,
+             "estimate every camera's intrinsics and distortion too, from the --cams values (written to --out "
+             "with their sigma in the report); the target must be seen at varied distances and angles");
   add_switch(cal, "--covariance", o->calibration.compute_covariance,
-             "the posterior sigma of T_cam_imu and timeshift_cam_imu (ceres::Covariance)");
+             "the posterior sigma of T_cam_imu, timeshift_cam_imu and estimated intrinsics (ceres::Covariance)");
   cal->add_option("--threads", o->calibration.threads, "Ceres threads")
       ->check(integer_in(1, 1024))
       ->capture_default_str();
@@ -495,10 +526,11 @@ void add_calibrate_command(CLI::App& app) {
       "Conventions (Kalibr's): T_cam_imu maps IMU-frame points into the camera frame; timeshift_cam_imu is\n"
       "t_imu = t_cam + timeshift_cam_imu [s]; T_cn_cnm1 maps camera n-1's frame into camera n's. The world is\n"
       "the target frame; gravity is estimated (|g| = 9.81 m/s^2), with the gyroscope and accelerometer\n"
-      "biases (--bias-model); intrinsics are held fixed. In the JSON report quaternions are x, y, z, w\n"
-      "and every transform is given as translation, quaternion and 4x4 matrix; sigma of T_cam_imu is of\n"
-      "its tangent (rho [m], phi [rad]) at T_cam_imu * Exp(rho, phi). A progress line per solver\n"
-      "iteration goes to stderr when it is a terminal (not with --quiet); warnings go to stderr always.");
+      "biases (--bias-model); intrinsics are held fixed unless --estimate-intrinsics. In the JSON report\n"
+      "quaternions are x, y, z, w and every transform is given as translation, quaternion and 4x4 matrix;\n"
+      "sigma of T_cam_imu is of its tangent (rho [m], phi [rad]) at T_cam_imu * Exp(rho, phi). A progress\n"
+      "line per solver iteration goes to stderr when it is a terminal (not with --quiet); warnings go to\n"
+      "stderr always.");
   cal->callback([o] { run_calibrate(*o); });
 }
 

@@ -9,7 +9,8 @@
 //
 // Conventions (corner_residual.hpp): T_c_i maps IMU-frame points into the camera frame (Kalibr's
 // T_cam_imu); τ_c is Kalibr's timeshift_cam_imu, t_imu = t_cam + τ_c; the world is the target
-// frame; the spline carries T_w_i(t) on the IMU clock. Intrinsics are held fixed.
+// frame; the spline carries T_w_i(t) on the IMU clock. The intrinsics are held at their given
+// values, or estimated with the rest (estimate_intrinsics: the given values are the start).
 //
 // Steps (docs/calibration.md, "The calibration problem"):
 //  1. per frame T_c_t from the unprojected corners (estimate_planar_pose); frames it rejects are
@@ -22,12 +23,13 @@
 //     interpolated at the control points' times; gravity from the mean of R_w_i·a_meas over the
 //     recording (its mean acceleration is small); accelerometer bias 0; a random-walk bias spline
 //     starts at the constant start value;
-//  4. one Levenberg–Marquardt solve of everything: corner residuals (one batch block per camera
+//  4. one Levenberg–Marquardt solve of everything (the intrinsics too with estimate_intrinsics): corner residuals (one batch block per camera
 //     frame, Huber per corner), gyroscope/accelerometer residuals (one batch block per knot
 //     interval) and, for random-walk biases, the random-walk prior; re-solved (at most
 //     kMaxCalibrationSolves times) while τ_c moves frames across knots;
-//  5. T_c_i and τ_c with their posterior σ: ceres::Covariance (SPARSE_QR), or the inverse of the
-//     Gauss–Newton information of the calibration blocks marginalised over the rest.
+//  5. T_c_i, τ_c (and estimated intrinsics) with their posterior σ: ceres::Covariance
+//     (SPARSE_QR), or the inverse of the Gauss–Newton information of the calibration blocks
+//     marginalised over the rest.
 //
 // Compiled for the split R³ × SO(3) and the joint SE(3) trajectory at order 5 only (the paper's
 // Table 3: K = 5, Δt = 10 ms), one instantiation each, to keep the unit's compile time down; other
@@ -58,7 +60,7 @@ inline constexpr int kCalibrationOrder = 5;
 /// The most solves (the first, then again while τ_c moves frames across knots).
 inline constexpr int kMaxCalibrationSolves = 3;
 
-/// One camera: its fixed intrinsics and optional start values.
+/// One camera: its intrinsics (fixed, or the start of estimate_intrinsics) and optional start values.
 struct CalibrationCamera {
   CameraIntrinsics intrinsics;
   std::optional<SE3d> initial_camera_from_imu;  ///< T_c_i; unset: from the angular rates, translation 0
@@ -104,12 +106,16 @@ struct CameraImuCalibrationOptions {
   /// walks as its prior (which must then be > 0), for long recordings or IMUs whose bias drifts.
   BiasModel bias_model = BiasModel::kConstant;
   TimeNs bias_knot_spacing_ns = 1'000'000'000;  ///< Δt_b of the random-walk bias splines
+  /// Estimate every camera's intrinsics (all parameters, distortion included) jointly, from the
+  /// given values. The target must then be seen at varied distances and angles over the image;
+  /// intrinsics the motion does not determine leave the posterior σ unset (warned about).
+  bool estimate_intrinsics = false;
   int threads = 1;
   int max_iterations = 50;
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
-  bool compute_covariance = true;  ///< the posterior σ of T_c_i and τ_c
+  bool compute_covariance = true;  ///< the posterior σ of T_c_i, τ_c and estimated intrinsics
   CovarianceAlgorithm covariance_algorithm = CovarianceAlgorithm::kCeresSparseQR;
   /// Keep every corner's error after the solve in CalibratedCamera::corner_errors (for plots; a
   /// 60 s stereo recording has ~10⁶ corners, so off by default).
@@ -142,6 +148,11 @@ struct CalibratedCamera {
   double time_offset_s = 0.0;           ///< τ_c
   double initial_time_offset_s = 0.0;   ///< its start value
   std::optional<double> time_offset_sigma_s;
+  /// The intrinsics after the solve: the input's, or the estimate with estimate_intrinsics.
+  CameraIntrinsics intrinsics;
+  /// With estimate_intrinsics and the covariance: the posterior σ of each parameter (Kalibr's
+  /// order, the units of the parameter); else unset.
+  std::optional<std::vector<double>> intrinsics_sigma;
   std::size_t frames = 0;               ///< frames of this camera in the input
   std::size_t frames_used = 0;          ///< in the solve
   std::size_t frames_rejected = 0;      ///< refused by the planar pose (not used at all)
