@@ -171,3 +171,8 @@ if(TARGET liespline)
     -P ${PROJECT_SOURCE_DIR}/examples/cmake_consumer/run_consumer_test.cmake)
   set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600 LABELS install)
 endif()
+
+# The vision layer (liespline::vision): AprilGrid rendering and detection on rendered images.
+if(TARGET liespline::vision)
+  liespline_add_test(test_vision_aprilgrid liespline::vision LABEL vision)
+endif()
