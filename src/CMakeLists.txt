@@ -85,15 +85,19 @@ if(LIESPLINE_BUILD_CERES)
   install(DIRECTORY ${generated_include}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 
-# ---- vision: AprilGrid rendering and detection (compiled); OpenCV (core, imgproc, aruco) stays
-# private, out of the public headers (vision/gray_image.hpp says why) ----
-option(LIESPLINE_BUILD_VISION "Build the vision layer (liespline::vision, needs OpenCV with aruco)" ON)
+# ---- vision: AprilGrid rendering and detection (compiled); OpenCV (core, imgproc, aruco: the
+# tag36h11 codes the renderer draws) and libapriltag (the detector) stay private, out of the public
+# headers (vision/gray_image.hpp says why). Not installed yet: an installed static library would
+# make every consumer find OpenCV and libapriltag too. ----
+option(LIESPLINE_BUILD_VISION "Build the vision layer (liespline::vision, needs OpenCV with aruco and libapriltag)" ON)
 if(LIESPLINE_BUILD_VISION)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc aruco)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag>=3.1)
   add_library(liespline_vision STATIC vision/aprilgrid_pattern.cpp vision/aprilgrid_renderer.cpp
     vision/aprilgrid_detector.cpp)
   add_library(liespline::vision ALIAS liespline_vision)
   set_target_properties(liespline_vision PROPERTIES EXPORT_NAME vision POSITION_INDEPENDENT_CODE ON)
-  target_link_libraries(liespline_vision PUBLIC liespline::core PRIVATE opencv_core opencv_imgproc opencv_aruco)
+  target_link_libraries(liespline_vision PUBLIC liespline::core PRIVATE opencv_core opencv_imgproc opencv_aruco PkgConfig::APRILTAG)
   target_include_directories(liespline_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 endif()

@@ -55,6 +55,21 @@ CameraIntrinsics camera_of(CameraModelKind kind) {
   return camera;
 }
 
+/// The focal length near the optical axis: fu, over (1 + xi) for omni and over α + (1 − α)(1 + ξ)
+/// for the double sphere (the models' denominators at the axis).
+double centre_focal_length_px(const CameraIntrinsics& camera) {
+  const double fu = camera.parameters[std::size_t(intrinsic_count(camera.kind) - 4)];
+  switch (camera.kind) {
+    case CameraModelKind::kOmni:
+    case CameraModelKind::kOmniRadtan: return fu / (1.0 + camera.parameters[0]);
+    case CameraModelKind::kDoubleSphere: {
+      const double xi = camera.parameters[0], alpha = camera.parameters[1];
+      return fu / (alpha + (1.0 - alpha) * (1.0 + xi));
+    }
+    default: return fu;
+  }
+}
+
 /// T_c_t of a camera at target.centre() + distance·(sin tilt cos heading, sin tilt sin heading,
 /// cos tilt), looking at the centre, turned by `roll` about its optical axis.
 SE3d pose_looking_at_board(const CalibrationTarget& target, double distance, double tilt, double heading, double roll) {
@@ -107,8 +122,8 @@ class EveryCameraModel : public ::testing::TestWithParam<CameraModelKind> {};
 TEST_P(EveryCameraModel, CornersMatchTheirExactProjections) {
   const CameraIntrinsics camera = camera_of(GetParam());
   const CalibrationTarget target = tum_vi_board();
-  // The board fills about half the image: nearer for the fisheye lenses' shorter focal lengths.
-  const double distance = camera.parameters[std::size_t(intrinsic_count(camera.kind) - 4)] / 312.0 * 0.62;
+  // Tags of about 44 px at the image centre (about 0.002 m per pixel of focal length).
+  const double distance = 0.002 * centre_focal_length_px(camera);
   struct View {
     double tilt, heading, roll;
   };

@@ -8,20 +8,25 @@
 #include <utility>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/aruco.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tag36h11_dictionary.hpp"
+extern "C" {
+#include <apriltag/apriltag.h>
+#include <apriltag/tag36h11.h>
+}
 
 namespace liespline::vision {
 
 namespace {
 
-// aruco's corner k of a tag → its index in CalibrationTarget::tag_corners: OpenCV's tag36h11 bit
-// matrix is the printed code turned by 180° (aprilgrid_pattern.hpp), so aruco's first corner (the
-// top-left of its own matrix) is the tag's corner at (x max, y min) on the board, (2i, 2j + 1);
-// then (2i, 2j), (2i + 1, 2j), (2i + 1, 2j + 1). The tests check every id against the projection.
-constexpr int kArucoCornerToTagCorner[4] = {1, 0, 3, 2};
+// The two-cell border: the tag's outer black edge spans 10 cells instead of 8, and every data
+// bit sits one cell further from it.
+constexpr int kBorderWidening = 1;
+// Bit errors the decoding table corrects: 1 keeps the table small (587 × 37 entries) and a
+// misread id rarer; the homography check catches what slips through.
+constexpr int kCorrectedBits = 1;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 void check_options(const AprilGridDetectionOptions& options) {
   const auto fail = [](const std::string& what) { throw InvalidArgument(what); };
@@ -39,13 +44,24 @@ void check_options(const AprilGridDetectionOptions& options) {
   require(options.max_homography_rms_px,
           std::isfinite(options.max_homography_rms_px) && options.max_homography_rms_px > 0.0,
           "max_homography_rms_px", "finite and > 0");
-  require(options.max_subpixel_half_window_px, options.max_subpixel_half_window_px >= 1,
-          "max_subpixel_half_window_px", ">= 1");
+  require(options.min_subpixel_half_window_px, options.min_subpixel_half_window_px >= 1,
+          "min_subpixel_half_window_px", ">= 1");
+  require(options.max_subpixel_half_window_px,
+          options.max_subpixel_half_window_px >= options.min_subpixel_half_window_px,
+          "max_subpixel_half_window_px", ">= min_subpixel_half_window_px");
+  require(options.max_subpixel_displacement_px,
+          std::isfinite(options.max_subpixel_displacement_px) && options.max_subpixel_displacement_px > 0.0,
+          "max_subpixel_displacement_px", "finite and > 0");
+  require(options.max_corner_residual_px,
+          std::isfinite(options.max_corner_residual_px) && options.max_corner_residual_px > 0.0,
+          "max_corner_residual_px", "finite and > 0");
+  require(options.quad_decimate, std::isfinite(options.quad_decimate) && options.quad_decimate >= 1.0,
+          "quad_decimate", "finite and >= 1");
 }
 
 struct DecodedTag {
   int id = 0;
-  std::array<cv::Point2f, 4> corners;  // in aruco's order
+  std::array<cv::Point2f, 4> corners;  // in the order of CalibrationTarget::tag_corners
 };
 
 /// Hartley normalisation of 2D points: the similarity taking their centroid to 0 and their mean
@@ -83,8 +99,9 @@ Eigen::Matrix3d fit_homography(const std::vector<Eigen::Vector3d>& from, const s
   return H;
 }
 
-/// The RMS pixel distance between the corners and the homography's prediction of them.
-double homography_rms_px(const std::vector<io::CornerPixel>& corners, const calibration::CalibrationTarget& target,
+/// The pixel distance between each corner and the homography's prediction of it (infinite where
+/// a corner cannot be unprojected or its prediction projected).
+std::vector<double> homography_residuals_px(const std::vector<io::CornerPixel>& corners, const calibration::CalibrationTarget& target,
                          const std::optional<CameraIntrinsics>& camera) {
   std::vector<Eigen::Vector2d> plane(corners.size());
   for (std::size_t i = 0; i < corners.size(); ++i) plane[i] = target.corner_position(corners[i].corner_id).head<2>();
@@ -96,7 +113,7 @@ double homography_rms_px(const std::vector<io::CornerPixel>& corners, const cali
   Eigen::Matrix3d T_pixels = Eigen::Matrix3d::Identity();
   if (camera) {
     for (std::size_t i = 0; i < corners.size(); ++i) {
-      if (!camera->unproject(corners[i].pixel, &rays[i])) return std::numeric_limits<double>::infinity();
+      if (!camera->unproject(corners[i].pixel, &rays[i])) return std::vector<double>(corners.size(), kInfinity);
     }
   } else {
     std::vector<Eigen::Vector2d> pixels(corners.size());
@@ -106,38 +123,126 @@ double homography_rms_px(const std::vector<io::CornerPixel>& corners, const cali
   }
   const Eigen::Matrix3d H = fit_homography(from, rays);
   const Eigen::Matrix3d T_pixels_inverse = T_pixels.inverse();
-  double sum_squares = 0.0;
+  std::vector<double> residuals(corners.size(), kInfinity);
   for (std::size_t i = 0; i < corners.size(); ++i) {
     Eigen::Vector3d predicted = H * from[i];
     if (predicted.dot(rays[i]) < 0.0) predicted = -predicted;  // H's sign is arbitrary
     Eigen::Vector2d pixel;
     if (camera) {
-      if (!camera->project(predicted, &pixel)) return std::numeric_limits<double>::infinity();
+      if (!camera->project(predicted, &pixel)) continue;
     } else {
       const Eigen::Vector3d p = T_pixels_inverse * predicted;
       pixel = p.hnormalized();
     }
-    sum_squares += (pixel - corners[i].pixel).squaredNorm();
+    const double residual = (pixel - corners[i].pixel).norm();
+    if (std::isfinite(residual)) residuals[i] = residual;
   }
-  const double rms = std::sqrt(sum_squares / double(corners.size()));
-  return std::isfinite(rms) ? rms : std::numeric_limits<double>::infinity();
+  return residuals;
 }
 
-double shortest_side(const std::array<cv::Point2f, 4>& quad) {
-  double shortest = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 4; ++k) shortest = std::min(shortest, double(cv::norm(quad[k] - quad[(k + 1) % 4])));
-  return shortest;
+double root_mean_square(const std::vector<double>& values) {
+  double sum_squares = 0.0;
+  for (const double v : values) sum_squares += v * v;
+  return values.empty() ? 0.0 : std::sqrt(sum_squares / double(values.size()));
 }
 
 }  // namespace
 
-AprilGridDetection detect_aprilgrid(const GrayImage& image, const calibration::CalibrationTarget& target,
-                                    const std::optional<CameraIntrinsics>& camera,
-                                    const AprilGridDetectionOptions& options) {
-  const auto* grid = std::get_if<calibration::AprilGrid>(&target.geometry());
-  if (grid == nullptr) throw InvalidArgument("detect_aprilgrid needs an aprilgrid target; this target is a checkerboard");
+struct AprilGridDetector::Impl {
+  calibration::CalibrationTarget target;
+  AprilGridDetectionOptions options;
+  apriltag_family_t* stock_family = nullptr;
+  apriltag_family_t family{};  // the stock family with the widened border
+  std::vector<std::uint32_t> bit_x, bit_y;
+  apriltag_detector_t* detector = nullptr;
+  cv::Mat brightening;  // the mid-tone lookup table (aprilgrid_detector.hpp says why)
+  cv::Mat brightened;
+
+  Impl(const calibration::CalibrationTarget& target_, const AprilGridDetectionOptions& options_)
+      : target(target_), options(options_) {
+    stock_family = tag36h11_create();
+    if (target.tag_count() > int(stock_family->ncodes)) {
+      const std::string message = "AprilGrid of " + std::to_string(target.tag_count()) +
+                                  " tags is invalid for detection; tag36h11 has " +
+                                  std::to_string(stock_family->ncodes) + " codes";
+      tag36h11_destroy(stock_family);
+      throw InvalidArgument(message);
+    }
+    family = *stock_family;
+    family.impl = nullptr;
+    bit_x.assign(stock_family->bit_x, stock_family->bit_x + stock_family->nbits);
+    bit_y.assign(stock_family->bit_y, stock_family->bit_y + stock_family->nbits);
+    for (std::uint32_t& x : bit_x) x += kBorderWidening;
+    for (std::uint32_t& y : bit_y) y += kBorderWidening;
+    family.bit_x = bit_x.data();
+    family.bit_y = bit_y.data();
+    family.width_at_border = stock_family->width_at_border + 2 * kBorderWidening;
+    family.total_width = stock_family->total_width + 2 * kBorderWidening;
+    detector = apriltag_detector_create();
+    apriltag_detector_add_family_bits(detector, &family, kCorrectedBits);
+    detector->nthreads = 1;  // parallel over images, not inside one
+    detector->quad_decimate = float(options.quad_decimate);
+    detector->refine_edges = true;
+    brightening.create(1, 256, CV_8U);
+    for (int v = 0; v < 256; ++v) brightening.at<std::uint8_t>(v) = cv::saturate_cast<std::uint8_t>(255.0 * std::sqrt(v / 255.0));
+  }
+  ~Impl() {
+    apriltag_detector_destroy(detector);  // frees the family's decoding table too
+    tag36h11_destroy(stock_family);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+
+  std::vector<DecodedTag> decode(const cv::Mat& pixels, AprilGridDetection* detection);
+  AprilGridDetection detect(const GrayImage& image, const std::optional<CameraIntrinsics>& camera);
+};
+
+std::vector<DecodedTag> AprilGridDetector::Impl::decode(const cv::Mat& pixels, AprilGridDetection* detection) {
+  cv::LUT(pixels, brightening, brightened);
+  image_u8_t view{brightened.cols, brightened.rows, int(brightened.step[0]), brightened.data};
+  zarray_t* found = apriltag_detector_detect(detector, &view);
+  std::vector<DecodedTag> decoded;
+  for (int k = 0; k < zarray_size(found); ++k) {
+    apriltag_detection_t* tag = nullptr;
+    zarray_get(found, k, &tag);
+    DecodedTag entry{tag->id, {}};
+    for (int c = 0; c < 4; ++c) {
+      // libapriltag's pixel centres are at +0.5 of ours (aprilgrid_detector.hpp).
+      entry.corners[std::size_t(c)] = cv::Point2f(float(tag->p[c][0] - 0.5), float(tag->p[c][1] - 0.5));
+    }
+    decoded.push_back(entry);
+  }
+  apriltag_detections_destroy(found);
+
+  std::map<int, int> decodings_per_id;
+  for (const DecodedTag& tag : decoded) ++decodings_per_id[tag.id];
+  std::vector<DecodedTag> usable;
+  const double d = options.min_border_distance_px;
+  for (const DecodedTag& tag : decoded) {
+    if (tag.id >= target.tag_count()) {
+      ++detection->tags_outside_grid;
+      continue;
+    }
+    if (decodings_per_id[tag.id] > 1) {
+      ++detection->tags_seen_twice;
+      continue;
+    }
+    // Distances to the image's edges at −0.5 and size − 0.5 (pixel centres at integers).
+    const bool near_border = std::any_of(tag.corners.begin(), tag.corners.end(), [&](const cv::Point2f& p) {
+      return p.x + 0.5 < d || pixels.cols - 0.5 - p.x < d || p.y + 0.5 < d || pixels.rows - 0.5 - p.y < d;
+    });
+    if (near_border) {
+      ++detection->tags_near_border;
+      continue;
+    }
+    usable.push_back(tag);
+  }
+  std::sort(usable.begin(), usable.end(), [](const DecodedTag& a, const DecodedTag& b) { return a.id < b.id; });
+  return usable;
+}
+
+AprilGridDetection AprilGridDetector::Impl::detect(const GrayImage& image, const std::optional<CameraIntrinsics>& camera) {
   image.check();
-  check_options(options);
   if (camera) {
     camera->check();
     if (camera->width != image.width || camera->height != image.height) {
@@ -146,7 +251,6 @@ AprilGridDetection detect_aprilgrid(const GrayImage& image, const calibration::C
                             std::to_string(camera->width) + " x " + std::to_string(camera->height));
     }
   }
-
   AprilGridDetection detection;
   const auto reject = [&](FrameRejection why, const std::string& message) {
     detection.corners.clear();
@@ -156,67 +260,59 @@ AprilGridDetection detect_aprilgrid(const GrayImage& image, const calibration::C
   };
   if (image.empty()) return reject(FrameRejection::kTooFewTags, "empty image: 0 tags found");
 
-  // A header over our pixels: no copy (OpenCV reads them only).
+  // A header over our pixels: no copy (OpenCV and libapriltag only read them).
   const cv::Mat pixels(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
-
-  const cv::Ptr<cv::aruco::DetectorParameters> parameters = cv::aruco::DetectorParameters::create();
-  parameters->markerBorderBits = 2;  // Kalibr's two-cell border
-  parameters->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;  // our cornerSubPix below
-  std::vector<std::vector<cv::Point2f>> quads;
-  std::vector<int> ids;
-  cv::aruco::detectMarkers(pixels, detail::tag36h11_dictionary(), quads, ids, parameters);
-
-  std::map<int, int> decodings_per_id;
-  for (const int id : ids) ++decodings_per_id[id];
-  std::vector<DecodedTag> tags;
-  const double d = options.min_border_distance_px;
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    const int id = ids[k];
-    if (id >= target.tag_count()) {
-      ++detection.tags_outside_grid;
-      continue;
-    }
-    if (decodings_per_id[id] > 1) {
-      ++detection.tags_seen_twice;
-      continue;
-    }
-    DecodedTag tag{id, {quads[k][0], quads[k][1], quads[k][2], quads[k][3]}};
-    // Distances to the image's edges at −0.5 and size − 0.5 (pixel centres at integers).
-    const bool near_border = std::any_of(tag.corners.begin(), tag.corners.end(), [&](const cv::Point2f& p) {
-      return p.x + 0.5 < d || image.width - 0.5 - p.x < d || p.y + 0.5 < d || image.height - 0.5 - p.y < d;
-    });
-    if (near_border) {
-      ++detection.tags_near_border;
-      continue;
-    }
-    tags.push_back(tag);
-  }
+  const std::vector<DecodedTag> tags = decode(pixels, &detection);
   detection.tags_found = int(tags.size());
   if (detection.tags_found < options.min_tags) {
     return reject(FrameRejection::kTooFewTags, std::to_string(detection.tags_found) + " usable tags found; at least " +
                                                    std::to_string(options.min_tags) + " are needed");
   }
 
-  // Sub-pixel refinement, per tag with a window inside the X-junction: the nearest other edges are
-  // the inner edge of the two-cell border (0.2·tagSize away) and the corner square's far edges
-  // (tagSpacing·tagSize away).
-  const double free_fraction = std::min(0.2, grid->tag_spacing);
+  // Sub-pixel refinement, per corner with a window inside its X-junction: the nearest other edges
+  // are the inner edge of the two-cell border (0.2·tagSize away along the tag's edges) and the
+  // corner square's far edges (tagSpacing·tagSize away). A foreshortened junction too narrow for
+  // the smallest window leaves too few gradient pixels to place the corner: it is dropped.
+  const auto& grid = std::get<calibration::AprilGrid>(target.geometry());
+  const double free_fraction = 0.75 * std::min(0.2, grid.tag_spacing);
   for (const DecodedTag& tag : tags) {
-    const int half_window = std::clamp(int(std::floor(0.75 * free_fraction * shortest_side(tag.corners))), 1,
-                                       options.max_subpixel_half_window_px);
-    std::vector<cv::Point2f> refined(tag.corners.begin(), tag.corners.end());
-    cv::cornerSubPix(pixels, refined, cv::Size(half_window, half_window), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 1e-3));
     const std::array<int, 4> corner_ids = target.tag_corners(tag.id);
-    for (int k = 0; k < 4; ++k) {
-      detection.corners.push_back({corner_ids[std::size_t(kArucoCornerToTagCorner[k])],
-                                   Eigen::Vector2d(refined[std::size_t(k)].x, refined[std::size_t(k)].y)});
+    for (std::size_t k = 0; k < 4; ++k) {
+      const cv::Point2f& corner = tag.corners[k];
+      const double along_edges = std::min(cv::norm(tag.corners[(k + 1) % 4] - corner), cv::norm(tag.corners[(k + 3) % 4] - corner));
+      const int half_window = std::min(int(std::floor(free_fraction * along_edges)), options.max_subpixel_half_window_px);
+      if (half_window < options.min_subpixel_half_window_px) {
+        ++detection.corners_dropped;
+        continue;
+      }
+      std::vector<cv::Point2f> refined{corner};
+      cv::cornerSubPix(pixels, refined, cv::Size(half_window, half_window), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 1e-3));
+      if (cv::norm(refined[0] - corner) > options.max_subpixel_displacement_px) {
+        ++detection.corners_dropped;
+        continue;
+      }
+      detection.corners.push_back({corner_ids[k], Eigen::Vector2d(refined[0].x, refined[0].y)});
     }
   }
   std::sort(detection.corners.begin(), detection.corners.end(),
             [](const io::CornerPixel& a, const io::CornerPixel& b) { return a.corner_id < b.corner_id; });
 
-  detection.homography_rms_px = homography_rms_px(detection.corners, target, camera);
+  // The frame's check on all corners; then the corners the homography places farther than
+  // max_corner_residual_px (badly refined ones) are dropped, and the fit repeated without them.
+  std::vector<double> residuals = homography_residuals_px(detection.corners, target, camera);
+  detection.homography_rms_px = root_mean_square(residuals);
+  if (detection.homography_rms_px <= options.max_homography_rms_px) {
+    std::vector<io::CornerPixel> kept;
+    for (std::size_t i = 0; i < residuals.size(); ++i) {
+      if (residuals[i] <= options.max_corner_residual_px) kept.push_back(detection.corners[i]);
+    }
+    detection.corners_dropped += int(detection.corners.size() - kept.size());
+    if (kept.size() < detection.corners.size() && kept.size() >= 4) {
+      detection.corners = std::move(kept);
+      detection.homography_rms_px = root_mean_square(homography_residuals_px(detection.corners, target, camera));
+    }
+  }
   if (!(detection.homography_rms_px <= options.max_homography_rms_px)) {
     std::ostringstream message;
     message << "the corners of " << detection.tags_found << " tags do not fit one target plane: homography RMS "
@@ -225,6 +321,36 @@ AprilGridDetection detect_aprilgrid(const GrayImage& image, const calibration::C
     return reject(FrameRejection::kInconsistentGeometry, message.str());
   }
   return detection;
+}
+
+namespace {
+
+const calibration::CalibrationTarget& require_april_grid(const calibration::CalibrationTarget& target) {
+  if (target.type() != calibration::TargetType::kAprilGrid) {
+    throw InvalidArgument("AprilGrid detection needs an aprilgrid target; this target is a checkerboard");
+  }
+  return target;
+}
+
+}  // namespace
+
+AprilGridDetector::AprilGridDetector(const calibration::CalibrationTarget& target,
+                                     const AprilGridDetectionOptions& options) {
+  check_options(options);
+  impl_ = std::make_unique<Impl>(require_april_grid(target), options);
+}
+AprilGridDetector::~AprilGridDetector() = default;
+AprilGridDetector::AprilGridDetector(AprilGridDetector&&) noexcept = default;
+AprilGridDetector& AprilGridDetector::operator=(AprilGridDetector&&) noexcept = default;
+
+AprilGridDetection AprilGridDetector::detect(const GrayImage& image, const std::optional<CameraIntrinsics>& camera) {
+  return impl_->detect(image, camera);
+}
+
+AprilGridDetection detect_aprilgrid(const GrayImage& image, const calibration::CalibrationTarget& target,
+                                    const std::optional<CameraIntrinsics>& camera,
+                                    const AprilGridDetectionOptions& options) {
+  return AprilGridDetector(target, options).detect(image, camera);
 }
 
 }  // namespace liespline::vision

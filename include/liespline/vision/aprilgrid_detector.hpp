@@ -3,11 +3,28 @@
 // a grayscale image: each tag's four corners under Kalibr's corner ids, refined to sub-pixel, with
 // the centre of the top-left pixel at (0, 0) (io::CornerFrame's convention, and OpenCV's).
 //
-// The detector: OpenCV's aruco (DICT_APRILTAG_36h11, markerBorderBits = 2), then cv::cornerSubPix
-// on each corner, which Kalibr's corner squares make an X-junction. Chosen over Debian's
-// libapriltag 3.3 (tag36h11 with width_at_border and the bit positions moved for the two-cell
-// border) by measurement on rendered 512 × 512 frames, bench/bench_aprilgrid_detection.cpp (numbers
-// in docs/benchmarks.md's AprilGrid section): <see the comparison there>.
+// The detector: Debian's libapriltag 3.3 with its tag36h11 family made for the two-cell border at
+// run time (width_at_border 8 → 10, every bit position one cell further in; the codes are the
+// library's own), on the image with its mid-tones brightened (out = 255·√(in/255)), then
+// cv::cornerSubPix on each corner of the original image, which Kalibr's corner squares make an
+// X-junction. Why the brightening: the corner squares touch the tags' corners, and a pixel half
+// covered there can threshold black and join a tag's border to a square (apriltag joins black
+// pixels 4-connected), so that the border is no quad any more; with only pixels more than 3/4
+// black thresholded black those contacts break.
+//
+// Why libapriltag and not OpenCV's aruco (DICT_APRILTAG_36h11, markerBorderBits = 2), measured on
+// the 21 rendered 512 × 512 views of the tests (7 camera models × 3 poses, 36 tags each), both on
+// the brightened image: libapriltag found 30-36 tags per view (all models), aruco 6-36 (36 only
+// for the frontal pinhole view, 6-15 through the fisheye models): aruco traces 8-connected contours,
+// so the diagonal contacts at the corner squares still merge a tag with its neighbours, and its
+// polygon fit suffers from fisheye-curved edges. Without the brightening libapriltag found 4-26.
+// Time per frame: bench/bench_aprilgrid_detection.cpp (docs/benchmarks.md).
+//
+// libapriltag puts the centre of the top-left pixel at (0.5, 0.5) (measured: its corners sat
+// +0.5 px in u and v from the exact projections); 0.5 is subtracted before the refinement. Its
+// corners p[0..3] are the tag's bottom-left, bottom-right, top-right and top-left in the printed
+// orientation, the order Kalibr maps to (2i, 2j), (2i, 2j+1), (2i+1, 2j+1), (2i+1, 2j), i.e.
+// CalibrationTarget::tag_corners (checked against the exact projections in the tests).
 //
 // Per tag: an id outside the grid (another board, a wrong target yaml) or one decoded more than
 // once (a stray tag of the same family: which copy is the board's cannot be told) is ignored and
@@ -21,6 +38,7 @@
 // leaves an RMS residual above max_homography_rms_px — what a misread id or a wrong grid size gives.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,9 +54,20 @@ struct AprilGridDetectionOptions {
   int min_tags = 4;                      ///< fewer tags reject the frame; >= 1
   double min_border_distance_px = 4.0;   ///< tags with a corner nearer the image edge are dropped; >= 0
   double max_homography_rms_px = 1.0;    ///< the frame's homography check; > 0
-  /// Half the side of cornerSubPix's window at most [px]; the window is also kept within a fifth of
-  /// the tag's shortest side (the inner edge of the two-cell border), so small tags get small ones.
+  /// In a frame that passes, corners farther than this from the homography's prediction are
+  /// dropped (badly refined: a foreshortened or blurred junction) and the fit repeated; > 0.
+  double max_corner_residual_px = 0.5;
+  /// cornerSubPix's window, half its side [px]: per corner 3/4 of the free part of its X-junction
+  /// (min(0.2, tagSpacing) of the shorter adjacent tag edge), at most the maximum; a corner whose
+  /// junction allows less than the minimum is dropped (too few gradient pixels to place it:
+  /// measured 0.3-0.8 px errors on 12 px wide foreshortened tags with 3 × 3 windows).
+  int min_subpixel_half_window_px = 2;
   int max_subpixel_half_window_px = 4;
+  /// A corner the refinement moved farther than this from libapriltag's is dropped (it has found
+  /// another edge): Kalibr's maxSubpixDisplacement2 = 1.5 px², i.e. √1.5 px; > 0.
+  double max_subpixel_displacement_px = 1.224744871391589;
+  /// libapriltag's quad_decimate: 1 finds the smallest tags, 2 is about twice as fast.
+  double quad_decimate = 1.0;
 };
 
 enum class FrameRejection : std::uint8_t {
@@ -53,6 +82,7 @@ struct AprilGridDetection {
   int tags_outside_grid = 0;     ///< decoded ids >= the grid's tag count, ignored
   int tags_seen_twice = 0;       ///< decodings of ids seen more than once, all ignored
   int tags_near_border = 0;      ///< dropped for a corner within min_border_distance_px of the edge
+  int corners_dropped = 0;       ///< of the tags used: too narrow to refine, moved too far, off the homography
   FrameRejection rejection = FrameRejection::kNone;
   double homography_rms_px = 0.0;  ///< the check's residual (0 when not reached)
   std::string why_rejected;        ///< empty when used
@@ -60,7 +90,26 @@ struct AprilGridDetection {
   bool accepted() const { return rejection == FrameRejection::kNone; }
 };
 
-/// Detects the target's tags in `image`. With `camera` given (the image must then be its size),
+/// A detector for one target, reusable over images (its tag36h11 decoding table is built once).
+/// Not thread-safe: use one per thread to detect images in parallel.
+class AprilGridDetector {
+ public:
+  /// InvalidArgument for a checkerboard target, a grid with more tags than tag36h11 has codes
+  /// (587), or options outside their ranges.
+  explicit AprilGridDetector(const calibration::CalibrationTarget& target, const AprilGridDetectionOptions& options = {});
+  ~AprilGridDetector();
+  AprilGridDetector(AprilGridDetector&&) noexcept;
+  AprilGridDetector& operator=(AprilGridDetector&&) noexcept;
+
+  /// See detect_aprilgrid.
+  AprilGridDetection detect(const GrayImage& image, const std::optional<CameraIntrinsics>& camera = std::nullopt);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Detects the target's tags in `image` (a one-off AprilGridDetector). With `camera` given (the image must then be its size),
 /// the homography check runs on bearings. InvalidArgument for a checkerboard target, an image
 /// whose pixels do not match its size, a camera whose size differs from the image's, or options
 /// outside their ranges. An empty or featureless image gives a rejected frame without corners.
