@@ -40,36 +40,53 @@ GrayImage render_aprilgrid(const CameraIntrinsics& camera, const calibration::Ca
   const bool sees_front = origin.z() > 0.0;  // the printed side faces +z
 
   const int s = options.supersampling;
-  const double sample_count = double(s) * s;
   GrayImage image(camera.width, camera.height, options.background);
-  // One dispatch to the model, then its fixed-size unproject in the loop (no per-sample checks).
+  // One dispatch to the model, then its fixed-size unproject in the loops (no per-sample checks).
   visit_camera_model(camera.kind, [&]<class Model>() {
     const auto parameters = camera.fixed_size_parameters<Model>();
+    const auto level_at = [&](double u, double v) -> std::uint8_t {
+      Eigen::Vector3d bearing;
+      if (!Model::unproject(parameters, Eigen::Vector2d(u, v), &bearing)) return options.background;
+      const Eigen::Vector3d direction = R_t_c * bearing;
+      const double distance = -origin.z() / direction.z();
+      if (!(std::isfinite(distance) && distance > 0.0)) return options.background;
+      const Eigen::Vector3d hit = origin + distance * direction;
+      BoardShade seen = pattern.shade_at(hit.x(), hit.y());
+      // From behind, the paper's blank back stands where the board is.
+      if (!sees_front && seen != BoardShade::kOffBoard) seen = BoardShade::kWhite;
+      if (seen == BoardShade::kBlack) return options.black;
+      if (seen == BoardShade::kWhite) return options.white;
+      return options.background;
+    };
+    // The pixels' corners first: a pixel whose four corners see the same level is taken as
+    // uniform, so only pixels on an edge are supersampled (4-8 times fewer unprojections, which
+    // dominate: an iterative undistortion each, 30 iterations where it fails beyond a fisheye's
+    // field of view). What this loses is a feature thinner than a pixel passing between all four
+    // corners: far below what a detector can decode.
+    const int corner_cols = camera.width + 1;
+    std::vector<std::uint8_t> corner_levels(std::size_t(corner_cols) * std::size_t(camera.height + 1));
+    for (int v = 0; v <= camera.height; ++v) {
+      for (int u = 0; u <= camera.width; ++u) {
+        corner_levels[std::size_t(v) * std::size_t(corner_cols) + std::size_t(u)] = level_at(u - 0.5, v - 0.5);
+      }
+    }
     for (int v = 0; v < camera.height; ++v) {
       for (int u = 0; u < camera.width; ++u) {
+        const std::size_t top_left = std::size_t(v) * std::size_t(corner_cols) + std::size_t(u);
+        const std::uint8_t level = corner_levels[top_left];
+        if (corner_levels[top_left + 1] == level && corner_levels[top_left + std::size_t(corner_cols)] == level &&
+            corner_levels[top_left + std::size_t(corner_cols) + 1] == level) {
+          image.at(u, v) = level;
+          continue;
+        }
         double sum = 0.0;
         for (int a = 0; a < s; ++a) {
           for (int b = 0; b < s; ++b) {
             // Sample centres spread evenly over [u − 0.5, u + 0.5] × [v − 0.5, v + 0.5].
-            const Eigen::Vector2d pixel(u + (b + 0.5) / s - 0.5, v + (a + 0.5) / s - 0.5);
-            Eigen::Vector3d bearing;
-            double shade = options.background;
-            if (Model::unproject(parameters, pixel, &bearing)) {
-              const Eigen::Vector3d direction = R_t_c * bearing;
-              const double distance = -origin.z() / direction.z();
-              if (std::isfinite(distance) && distance > 0.0) {
-                const Eigen::Vector3d hit = origin + distance * direction;
-                BoardShade seen = pattern.shade_at(hit.x(), hit.y());
-                // From behind, the paper's blank back stands where the board is.
-                if (!sees_front && seen != BoardShade::kOffBoard) seen = BoardShade::kWhite;
-                if (seen == BoardShade::kBlack) shade = options.black;
-                if (seen == BoardShade::kWhite) shade = options.white;
-              }
-            }
-            sum += shade;
+            sum += level_at(u + (b + 0.5) / s - 0.5, v + (a + 0.5) / s - 0.5);
           }
         }
-        image.at(u, v) = std::uint8_t(std::lround(sum / sample_count));
+        image.at(u, v) = std::uint8_t(std::lround(sum / (double(s) * s)));
       }
     }
   });

@@ -1,8 +1,9 @@
 #pragma once
-// Draws the image a camera sees of a Kalibr AprilGrid (aprilgrid_pattern.hpp): for each pixel,
-// S × S supersamples spread evenly over the pixel's square, each unprojected through the camera
-// model to a ray, intersected with the board's plane z = 0 and shaded by the pattern; the pixel is
-// their mean, rounded. Samples whose ray misses the board's front side (the back of the paper, a
+// Draws the image a camera sees of a Kalibr AprilGrid (aprilgrid_pattern.hpp): for each pixel on
+// an edge, S × S supersamples spread evenly over the pixel's square, each unprojected through the
+// camera model to a ray, intersected with the board's plane z = 0 and shaded by the pattern; the
+// pixel is their mean, rounded. A pixel whose four corners see the same shade is drawn in that
+// shade without supersampling (it loses only features thinner than a pixel). Samples whose ray misses the board's front side (the back of the paper, a
 // ray parallel to the plane or pointing away) or that the model cannot unproject see `background`.
 //
 // The exact projections of the corners (CameraIntrinsics::project of T_c_t·p) are what a perfect
