@@ -100,4 +100,10 @@ if(LIESPLINE_BUILD_VISION)
   set_target_properties(liespline_vision PROPERTIES EXPORT_NAME vision POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(liespline_vision PUBLIC liespline::core PRIVATE opencv_core opencv_imgproc opencv_aruco PkgConfig::APRILTAG)
   target_include_directories(liespline_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  # The renderer's loop is fixed-size Eigen arithmetic per sample, about 20 times slower at -O0:
+  # the sanitizer suite's -O0 would take minutes to draw the tests' 512 × 512 frames. -O1 keeps
+  # every check of the sanitizers (ASan's recommended level) at a fraction of the time.
+  if(LIESPLINE_SANITIZE)
+    target_compile_options(liespline_vision PRIVATE -O1)
+  endif()
 endif()

@@ -16,6 +16,7 @@ liespline_native_ceres()
 #   io            spline files and the dataset readers and writers
 #   fit           the Ceres layer and the fitter
 #   cli           the command-line tool, run as a program
+#   vision        AprilGrid rendering and detection (liespline::vision)
 # Tests whose label is in LIESPLINE_TEST_LABELS_NOT_BUILT are neither built nor registered
 # (scripts/test leaves scalar_types out of the sanitizer build, and says why).
 set(LIESPLINE_TEST_LABELS_NOT_BUILT "" CACHE STRING "Test labels whose test executables are not built")
@@ -175,4 +176,5 @@ endif()
 # The vision layer (liespline::vision): AprilGrid rendering and detection on rendered images.
 if(TARGET liespline::vision)
   liespline_add_test(test_vision_aprilgrid liespline::vision LABEL vision)
+  liespline_short_fits_in_slow_builds(test_vision_aprilgrid)  # one rendered view per camera model
 endif()

@@ -80,7 +80,13 @@ TEST_P(EveryCameraModel, CornersMatchTheirExactProjections) {
   };
   // Two moderate views and a steep one (40° at a fisheye's short distance: the far tags are seen at
   // about 65° and come out 12 px wide, too narrow a junction for some of their corners).
+#ifndef LIESPLINE_SHORT_FITS
   const std::vector<View> views = {{0.05, 0.3, 0.2}, {0.55, 0.8, -0.6}, {0.7, 3.6, 2.8}};
+#else
+  // Sanitizer and unoptimised builds: the tilted moderate view alone (the iterative undistortion
+  // of radtan and equidistant makes each frame take seconds there); the checks stay the same.
+  const std::vector<View> views = {{0.55, 0.8, -0.6}};
+#endif
   Accuracy accuracy;
   for (const View& view : views) {
     const SE3d T_c_t = pose_looking_at_board(target, distance, view.tilt, view.heading, view.roll);
@@ -178,6 +184,13 @@ TEST(AprilGridDetection, HiddenTagsAreMissingAndTooFewRejectTheFrame) {
   accumulate(detection, scene.camera, scene.target, scene.T_c_t, &accuracy);
   EXPECT_EQ(accuracy.wrong_ids, 0);
   EXPECT_GE(accuracy.detected, 110);
+  // What the calibration reads: one frame of the corner file, ids increasing.
+  const io::CornerFrame frame = detection.corner_frame(1'700'000'000'000'000'000, 1);
+  EXPECT_EQ(frame.t_ns, 1'700'000'000'000'000'000);
+  EXPECT_EQ(frame.camera, 1);
+  ASSERT_EQ(frame.corners.size(), detection.corners.size());
+  EXPECT_TRUE(std::is_sorted(frame.corners.begin(), frame.corners.end(),
+                             [](const auto& a, const auto& b) { return a.corner_id < b.corner_id; }));
 
   // Three tags left: fewer than min_tags = 4.
   render.hidden_tags.clear();

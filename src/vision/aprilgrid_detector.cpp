@@ -298,6 +298,11 @@ AprilGridDetection AprilGridDetector::Impl::detect(const GrayImage& image, const
   std::sort(detection.corners.begin(), detection.corners.end(),
             [](const io::CornerPixel& a, const io::CornerPixel& b) { return a.corner_id < b.corner_id; });
 
+  // A homography needs 4 corners (and only more than 4 can contradict it).
+  if (detection.corners.size() < 4) {
+    return reject(FrameRejection::kTooFewTags, std::to_string(detection.corners.size()) +
+                                                   " corners left after the sub-pixel refinement; at least 4 are needed");
+  }
   // The frame's check on all corners; then the corners the homography places farther than
   // max_corner_residual_px (badly refined ones) are dropped, and the fit repeated without them.
   std::vector<double> residuals = homography_residuals_px(detection.corners, target, camera);

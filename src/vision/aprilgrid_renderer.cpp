@@ -1,6 +1,8 @@
 #include "liespline/vision/aprilgrid_renderer.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "liespline/vision/aprilgrid_pattern.hpp"
@@ -63,15 +65,51 @@ GrayImage render_aprilgrid(const CameraIntrinsics& camera, const calibration::Ca
     // dominate: an iterative undistortion each, 30 iterations where it fails beyond a fisheye's
     // field of view). What this loses is a feature thinner than a pixel passing between all four
     // corners: far below what a detector can decode.
+    // Only pixels within the box around the board's image can see it (the others see background):
+    // the box of its outline's projections, 64 per side, widened by 2 px for the curvature between
+    // them. When part of the outline cannot be projected (behind the camera, outside the model's
+    // domain) every pixel is cast.
+    int u_begin = 0, u_end = camera.width, v_begin = 0, v_end = camera.height;
+    {
+      const AprilGridPattern::Bounds board = pattern.bounds();
+      constexpr int kOutlineSamples = 64;
+      Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Vector2d high = -low;
+      bool outline_projects = true;
+      for (int side = 0; side < 4 && outline_projects; ++side) {
+        for (int k = 0; k < kOutlineSamples && outline_projects; ++k) {
+          const double t = double(k) / kOutlineSamples;
+          const double x = side == 0 ? board.x_min + t * (board.x_max - board.x_min)
+                           : side == 1 ? board.x_max
+                           : side == 2 ? board.x_max - t * (board.x_max - board.x_min)
+                                       : board.x_min;
+          const double y = side == 0 ? board.y_min
+                           : side == 1 ? board.y_min + t * (board.y_max - board.y_min)
+                           : side == 2 ? board.y_max
+                                       : board.y_max - t * (board.y_max - board.y_min);
+          Eigen::Vector2d pixel;
+          outline_projects = Model::project(parameters, Eigen::Vector3d(T_c_t * Eigen::Vector3d(x, y, 0.0)), &pixel);
+          low = low.cwiseMin(pixel);
+          high = high.cwiseMax(pixel);
+        }
+      }
+      if (outline_projects) {
+        const auto clamp_to = [](double value, int size) { return int(std::clamp(value, 0.0, double(size))); };
+        u_begin = clamp_to(std::floor(low.x()) - 2.0, camera.width);
+        u_end = clamp_to(std::ceil(high.x()) + 3.0, camera.width);
+        v_begin = clamp_to(std::floor(low.y()) - 2.0, camera.height);
+        v_end = clamp_to(std::ceil(high.y()) + 3.0, camera.height);
+      }
+    }
     const int corner_cols = camera.width + 1;
     std::vector<std::uint8_t> corner_levels(std::size_t(corner_cols) * std::size_t(camera.height + 1));
-    for (int v = 0; v <= camera.height; ++v) {
-      for (int u = 0; u <= camera.width; ++u) {
+    for (int v = v_begin; v <= v_end && v_end > v_begin; ++v) {
+      for (int u = u_begin; u <= u_end && u_end > u_begin; ++u) {
         corner_levels[std::size_t(v) * std::size_t(corner_cols) + std::size_t(u)] = level_at(u - 0.5, v - 0.5);
       }
     }
-    for (int v = 0; v < camera.height; ++v) {
-      for (int u = 0; u < camera.width; ++u) {
+    for (int v = v_begin; v < v_end; ++v) {
+      for (int u = u_begin; u < u_end; ++u) {
         const std::size_t top_left = std::size_t(v) * std::size_t(corner_cols) + std::size_t(u);
         const std::uint8_t level = corner_levels[top_left];
         if (corner_levels[top_left + 1] == level && corner_levels[top_left + std::size_t(corner_cols)] == level &&

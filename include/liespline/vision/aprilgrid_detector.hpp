@@ -88,6 +88,9 @@ struct AprilGridDetection {
   std::string why_rejected;        ///< empty when used
 
   bool accepted() const { return rejection == FrameRejection::kNone; }
+  /// The corners as one frame of a corner-observation file (io::CornerFrame) for the image taken
+  /// at t_ns by camera `camera` (its index in the camchain).
+  io::CornerFrame corner_frame(TimeNs t_ns, int camera) const { return {t_ns, camera, corners}; }
 };
 
 /// A detector for one target, reusable over images (its tag36h11 decoding table is built once).

@@ -43,6 +43,11 @@ class AprilGridPattern {
   BoardShade shade_at(double x, double y) const;
 
   const calibration::AprilGrid& grid() const { return grid_; }
+  /// The board with its white margin: x in [x_min, x_max), y in [y_min, y_max) [m].
+  struct Bounds {
+    double x_min, x_max, y_min, y_max;
+  };
+  Bounds bounds() const { return {x_min_, x_max_, y_min_, y_max_}; }
 
  private:
   calibration::AprilGrid grid_;
