@@ -18,7 +18,9 @@
 // for the frontal pinhole view, 6-15 through the fisheye models): aruco traces 8-connected contours,
 // so the diagonal contacts at the corner squares still merge a tag with its neighbours, and its
 // polygon fit suffers from fisheye-curved edges. Without the brightening libapriltag found 4-26.
-// Time per frame: bench/bench_aprilgrid_detection.cpp (docs/benchmarks.md).
+// Time per frame (bench/bench_aprilgrid_detection.cpp, -O2, docs/benchmarks.md): 4.9 ms for the
+// whole detection on one core (203 frames/s, 35 of 36 tags per frame), 2.7 ms at quad_decimate 2
+// (32 tags); aruco's decoding alone took 5.4 ms for 21 tags.
 //
 // libapriltag puts the centre of the top-left pixel at (0.5, 0.5) (measured: its corners sat
 // +0.5 px in u and v from the exact projections); 0.5 is subtracted before the refinement. Its
