@@ -99,7 +99,7 @@ TEST_P(EveryCameraModel, CornersMatchTheirExactProjections) {
     Accuracy view_accuracy;
     accumulate(detection, camera, target, T_c_t, &view_accuracy);
     // The whole board is in view: at a moderate angle nearly every corner is found, at the steep
-    // one most (measured: 72 % through eucm, 95 % through ds, above 90 % through the others).
+    // one most (measured: 72 % through eucm, 85 % through ds, at least 90 % through the others).
     const double found_fraction = view.tilt < 0.6 ? 0.9 : 0.7;
     EXPECT_GE(view_accuracy.detected, found_fraction * view_accuracy.visible) << "tilt " << view.tilt;
     accuracy.detected += view_accuracy.detected;
@@ -120,7 +120,6 @@ INSTANTIATE_TEST_SUITE_P(Models, EveryCameraModel, ::testing::ValuesIn(camera_mo
                            std::replace(name.begin(), name.end(), '-', '_');
                            return name;
                          });
-
 
 // ---- the pattern against Kalibr's printed board ----
 
