@@ -299,6 +299,48 @@ TEST(AprilGridDetection, BadArgumentsNameTheValue) {
             std::string::npos);
 }
 
+// Pixel noise: as many grey levels as asked for, the same for the same seed; the detector still
+// places every corner it finds at its id.
+TEST(AprilGridRendering, NoiseIsSeededAndTheDetectorCopesWithIt) {
+  const Scene scene;
+  const GrayImage clean = render_aprilgrid(scene.camera, scene.target, scene.T_c_t);
+  AprilGridRenderOptions options;
+  options.noise_sigma = 3.0;
+  options.noise_seed = 7;
+  const GrayImage noisy = render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options);
+  EXPECT_EQ(noisy.pixels, render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options).pixels);
+  options.noise_seed = 8;
+  EXPECT_NE(noisy.pixels, render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options).pixels);
+  // The standard deviation of the difference over the mid-grey background (no clipping there).
+  double sum = 0.0, sum_squares = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < clean.pixels.size(); ++i) {
+    if (clean.pixels[i] != 128) continue;
+    const double difference = double(noisy.pixels[i]) - 128.0;
+    sum += difference;
+    sum_squares += difference * difference;
+    ++count;
+  }
+  ASSERT_GT(count, 50000);
+  const double mean = sum / count;
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  EXPECT_NEAR(std::sqrt(sum_squares / count - mean * mean), 3.0, 0.05);  // rounding adds 1/12 to the variance
+
+  const AprilGridDetection detection = detect_aprilgrid(noisy, scene.target, scene.camera);
+  ASSERT_TRUE(detection.accepted()) << detection.why_rejected;
+  Accuracy accuracy;
+  accumulate(detection, scene.camera, scene.target, scene.T_c_t, &accuracy);
+  std::printf("[ vision   ] pinhole-none with noise sigma 3: corners %d of %d, RMS %.4f px\n", accuracy.detected,
+              accuracy.visible, accuracy.rms());
+  EXPECT_EQ(accuracy.wrong_ids, 0);
+  EXPECT_GE(accuracy.detected, 0.9 * accuracy.visible);
+
+  options.noise_sigma = -1.0;
+  EXPECT_NE(message_of<InvalidArgument>([&] { render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options); })
+                .find("noise_sigma -1"),
+            std::string::npos);
+}
+
 TEST(AprilGridRendering, FromBehindTheBoardIsBlankAndTheDetectorFindsNothing) {
   const Scene scene;
   // The same camera mirrored through the board's plane: it sees the back of the paper.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <sstream>
 #include <string>
 
 #include "liespline/vision/aprilgrid_pattern.hpp"
@@ -14,6 +16,11 @@ namespace {
 constexpr int kMaxSupersampling = 16;
 
 void check_options(const AprilGridRenderOptions& options) {
+  if (!(std::isfinite(options.noise_sigma) && options.noise_sigma >= 0.0)) {
+    std::ostringstream message;
+    message << "render noise_sigma " << options.noise_sigma << " is invalid; it must be finite and >= 0";
+    throw InvalidArgument(message.str());
+  }
   if (options.supersampling < 1 || options.supersampling > kMaxSupersampling) {
     throw InvalidArgument("render supersampling " + std::to_string(options.supersampling) +
                           " is invalid; it must be in [1, " + std::to_string(kMaxSupersampling) + "]");
@@ -128,6 +135,13 @@ GrayImage render_aprilgrid(const CameraIntrinsics& camera, const calibration::Ca
       }
     }
   });
+  if (options.noise_sigma > 0.0) {
+    std::mt19937_64 generator(options.noise_seed);
+    std::normal_distribution<double> noise(0.0, options.noise_sigma);
+    for (std::uint8_t& pixel : image.pixels) {
+      pixel = std::uint8_t(std::clamp(std::lround(pixel + noise(generator)), 0L, 255L));
+    }
+  }
   return image;
 }
 

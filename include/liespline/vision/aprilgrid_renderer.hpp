@@ -10,7 +10,9 @@
 // detector finds in such an image, up to the supersampling's quantisation: this is the reference
 // the detector's accuracy is measured against.
 //
-// Later options (not yet here): Gaussian noise, vignetting, and motion blur / rolling shutter,
+// Options: the supersampling, the grey levels, hidden tags, and Gaussian pixel noise (σ in grey
+// levels, from a seeded generator: the same seed gives the same image). Later (not yet here):
+// vignetting, and motion blur / rolling shutter,
 // which need a pose per sample (render_aprilgrid would then take a pose function of the row and
 // the sub-frame time instead of one T_c_t).
 
@@ -31,6 +33,10 @@ struct AprilGridRenderOptions {
   std::uint8_t white = 255;
   std::uint8_t background = 128;    ///< what lies beyond the board
   std::vector<int> hidden_tags;     ///< tags left blank (white), as Kalibr's --skip-ids
+  /// Gaussian noise added to every pixel [grey levels], >= 0 (0: none); then rounded and clipped
+  /// to [0, 255].
+  double noise_sigma = 0.0;
+  std::uint64_t noise_seed = 1;
 };
 
 /// The camera's image (camera.width × camera.height) of the target at T_c_t (p_c = T_c_t·p_t).
