@@ -1,0 +1,356 @@
+// The vision layer on rendered images: render_aprilgrid draws a Kalibr AprilGrid through each
+// camera model at known poses, detect_aprilgrid finds it; every corner id must sit within 1 px of
+// its exact projection (no wrong ids), the corners' RMS against the exact projections must stay
+// below 0.1 px, and nearly all corners of a board in full view must be found. Then what the
+// detector must refuse: hidden tags, a target yaml of another size, a board seen twice, blank
+// and empty images, bad arguments.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "liespline/calibration/calibration_target.hpp"
+#include "liespline/camera/camera_models.hpp"
+#include "liespline/groups/se3.hpp"
+#include "liespline/vision/aprilgrid_detector.hpp"
+#include "liespline/vision/aprilgrid_pattern.hpp"
+#include "liespline/vision/aprilgrid_renderer.hpp"
+#include "test_support/aprilgrid_scenes.hpp"
+#include "test_support/exception_message.hpp"
+
+namespace liespline::vision {
+namespace {
+
+using calibration::AprilGrid;
+using calibration::CalibrationTarget;
+using test::message_of;
+
+using test::camera_of;
+using test::kSize;
+using test::pose_looking_at_board;
+using test::tum_vi_board;
+
+struct Accuracy {
+  int detected = 0;
+  int visible = 0;    // corners whose exact projection lies in the image, at least 4 px inside
+  int wrong_ids = 0;  // detected more than 1 px from their id's projection
+  double sum_squares = 0.0;
+  double rms() const { return std::sqrt(sum_squares / std::max(detected - wrong_ids, 1)); }
+};
+
+void accumulate(const AprilGridDetection& detection, const CameraIntrinsics& camera, const CalibrationTarget& target,
+                const SE3d& T_c_t, Accuracy* accuracy) {
+  for (int id = 0; id < target.corner_count(); ++id) {
+    Eigen::Vector2d pixel;
+    if (camera.project(T_c_t * target.corner_position(id), &pixel) && pixel.x() > 3.5 && pixel.y() > 3.5 &&
+        pixel.x() < kSize - 4.5 && pixel.y() < kSize - 4.5) {
+      ++accuracy->visible;
+    }
+  }
+  for (const io::CornerPixel& corner : detection.corners) {
+    ++accuracy->detected;
+    Eigen::Vector2d exact;
+    ASSERT_TRUE(camera.project(T_c_t * target.corner_position(corner.corner_id), &exact)) << corner.corner_id;
+    const double error = (corner.pixel - exact).norm();
+    if (error > 1.0) {
+      ++accuracy->wrong_ids;
+      ADD_FAILURE() << "corner " << corner.corner_id << " detected at " << corner.pixel.transpose()
+                    << ", its projection is at " << exact.transpose();
+    } else {
+      accuracy->sum_squares += error * error;
+    }
+  }
+}
+
+class EveryCameraModel : public ::testing::TestWithParam<CameraModelKind> {};
+
+TEST_P(EveryCameraModel, CornersMatchTheirExactProjections) {
+  const CameraIntrinsics camera = camera_of(GetParam());
+  const CalibrationTarget target = tum_vi_board();
+  // Tags of about 44 px at the image centre (about 0.002 m per pixel of focal length).
+  const double distance = 0.002 * test::centre_focal_length_px(camera);
+  struct View {
+    double tilt, heading, roll;
+  };
+  // Two moderate views and a steep one (40° at a fisheye's short distance: the far tags are seen at
+  // about 65° and come out 12 px wide, too narrow a junction for some of their corners).
+#ifndef LIESPLINE_SHORT_FITS
+  const std::vector<View> views = {{0.05, 0.3, 0.2}, {0.55, 0.8, -0.6}, {0.7, 3.6, 2.8}};
+#else
+  // Sanitizer and unoptimised builds: the tilted moderate view alone (the iterative undistortion
+  // of radtan and equidistant makes each frame take seconds there); the checks stay the same.
+  const std::vector<View> views = {{0.55, 0.8, -0.6}};
+#endif
+  Accuracy accuracy;
+  for (const View& view : views) {
+    const SE3d T_c_t = pose_looking_at_board(target, distance, view.tilt, view.heading, view.roll);
+    const GrayImage image = render_aprilgrid(camera, target, T_c_t);
+    const AprilGridDetection detection = detect_aprilgrid(image, target, camera);
+    ASSERT_TRUE(detection.accepted()) << detection.why_rejected;
+    EXPECT_EQ(detection.tags_outside_grid, 0);
+    EXPECT_EQ(detection.tags_seen_twice, 0);
+    EXPECT_LT(detection.homography_rms_px, 0.2);
+    Accuracy view_accuracy;
+    accumulate(detection, camera, target, T_c_t, &view_accuracy);
+    // The whole board is in view: at a moderate angle nearly every corner is found, at the steep
+    // one most (measured: 72 % through eucm, 85 % through ds, at least 90 % through the others).
+    const double found_fraction = view.tilt < 0.6 ? 0.9 : 0.7;
+    EXPECT_GE(view_accuracy.detected, found_fraction * view_accuracy.visible) << "tilt " << view.tilt;
+    accuracy.detected += view_accuracy.detected;
+    accuracy.visible += view_accuracy.visible;
+    accuracy.wrong_ids += view_accuracy.wrong_ids;
+    accuracy.sum_squares += view_accuracy.sum_squares;
+  }
+  std::printf("[ vision   ] %-20s corners %d of %d visible, wrong ids %d, RMS %.4f px\n",
+              camera_model_kind_name(camera.kind).c_str(), accuracy.detected, accuracy.visible, accuracy.wrong_ids,
+              accuracy.rms());
+  EXPECT_EQ(accuracy.wrong_ids, 0);
+  EXPECT_LT(accuracy.rms(), 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, EveryCameraModel, ::testing::ValuesIn(camera_model_kinds()),
+                         [](const auto& info) {
+                           std::string name = camera_model_kind_name(info.param);
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+// ---- the pattern against Kalibr's printed board ----
+
+// Tag 0's code in Kalibr's kalibr_create_target_pdf (t36h11[0]) and its rule: the printed data
+// cell in row r from the top and column c from the left is white where bit 35 − (6r + c) is set.
+TEST(AprilGridPattern, TagZeroIsPrintedAsKalibrPrintsIt) {
+  const AprilGrid grid{6, 6, 0.088, 0.3};
+  const AprilGridPattern pattern(grid, 0.044);
+  const std::uint64_t kalibr_code_0 = 0xd5d628584ull;
+  const double cell = grid.tag_size_m / 10.0;
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) {
+      const bool white = ((kalibr_code_0 >> (35 - (6 * r + c))) & 1u) != 0;
+      const double x = (c + 2 + 0.5) * cell;
+      const double y = (7 - r + 0.5) * cell;  // row 0 is the top data row, at the largest y
+      EXPECT_EQ(pattern.shade_at(x, y), white ? BoardShade::kWhite : BoardShade::kBlack) << "row " << r << " col " << c;
+    }
+  }
+}
+
+TEST(AprilGridPattern, BordersGapsCornerSquaresAndMargin) {
+  const AprilGrid grid{6, 6, 0.088, 0.3};
+  const AprilGridPattern pattern(grid, 0.044);
+  const double T = 0.088, gap = 0.3 * 0.088, pitch = T + gap;
+  EXPECT_EQ(pattern.shade_at(0.015, 0.05), BoardShade::kBlack);                     // two-cell border (0.0176 m)
+  EXPECT_EQ(pattern.shade_at(T + 0.5 * gap, 0.05), BoardShade::kWhite);             // gap between tags 0 and 1
+  EXPECT_EQ(pattern.shade_at(T + 0.5 * gap, T + 0.5 * gap), BoardShade::kBlack);    // square at a crossing
+  EXPECT_EQ(pattern.shade_at(-0.5 * gap, -0.5 * gap), BoardShade::kBlack);          // square off tag 0's outer corner
+  EXPECT_EQ(pattern.shade_at(-0.5 * gap, 0.05), BoardShade::kWhite);                // beside tag 0: no square
+  EXPECT_EQ(pattern.shade_at(6 * pitch - 0.5 * gap, 6 * pitch - 0.5 * gap), BoardShade::kBlack);  // the last square
+  EXPECT_EQ(pattern.shade_at(-gap - 0.02, 0.05), BoardShade::kWhite);               // the white margin
+  EXPECT_EQ(pattern.shade_at(-gap - 0.05, 0.05), BoardShade::kOffBoard);
+  EXPECT_EQ(pattern.shade_at(6 * pitch + 0.05, 0.05), BoardShade::kOffBoard);
+  // A hidden tag is blank, border included; its neighbour's squares stay.
+  const AprilGridPattern hidden(grid, 0.044, {0});
+  EXPECT_EQ(hidden.shade_at(0.015, 0.05), BoardShade::kWhite);
+  EXPECT_EQ(hidden.shade_at(T + 0.5 * gap, T + 0.5 * gap), BoardShade::kBlack);
+}
+
+// ---- what the detector must refuse or count ----
+
+struct Scene {
+  CameraIntrinsics camera = camera_of(CameraModelKind::kPinhole);
+  CalibrationTarget target = tum_vi_board();
+  SE3d T_c_t = pose_looking_at_board(tum_vi_board(), 0.62, 0.3, 0.5, 0.3);
+};
+
+TEST(AprilGridDetection, HiddenTagsAreMissingAndTooFewRejectTheFrame) {
+  const Scene scene;
+  AprilGridRenderOptions render;
+  render.hidden_tags = {0, 7, 14, 21, 28, 35};
+  const AprilGridDetection detection =
+      detect_aprilgrid(render_aprilgrid(scene.camera, scene.target, scene.T_c_t, render), scene.target, scene.camera);
+  ASSERT_TRUE(detection.accepted()) << detection.why_rejected;
+  EXPECT_EQ(detection.tags_found, 30);
+  for (const io::CornerPixel& corner : detection.corners) {
+    const int tag = scene.target.tag_of_corner(corner.corner_id);
+    EXPECT_TRUE(std::find(render.hidden_tags.begin(), render.hidden_tags.end(), tag) == render.hidden_tags.end()) << tag;
+  }
+  Accuracy accuracy;
+  accumulate(detection, scene.camera, scene.target, scene.T_c_t, &accuracy);
+  EXPECT_EQ(accuracy.wrong_ids, 0);
+  EXPECT_GE(accuracy.detected, 110);
+  // What the calibration reads: one frame of the corner file, ids increasing.
+  const io::CornerFrame frame = detection.corner_frame(1'700'000'000'000'000'000, 1);
+  EXPECT_EQ(frame.t_ns, 1'700'000'000'000'000'000);
+  EXPECT_EQ(frame.camera, 1);
+  ASSERT_EQ(frame.corners.size(), detection.corners.size());
+  EXPECT_TRUE(std::is_sorted(frame.corners.begin(), frame.corners.end(),
+                             [](const auto& a, const auto& b) { return a.corner_id < b.corner_id; }));
+
+  // Three tags left: fewer than min_tags = 4.
+  render.hidden_tags.clear();
+  for (int tag = 3; tag < 36; ++tag) render.hidden_tags.push_back(tag);
+  const AprilGridDetection three =
+      detect_aprilgrid(render_aprilgrid(scene.camera, scene.target, scene.T_c_t, render), scene.target, scene.camera);
+  EXPECT_EQ(three.rejection, FrameRejection::kTooFewTags);
+  EXPECT_EQ(three.tags_found, 3);
+  EXPECT_TRUE(three.corners.empty());
+  EXPECT_NE(three.why_rejected.find("3 usable tags"), std::string::npos) << three.why_rejected;
+  // With min_tags = 3 the same frame is used.
+  AprilGridDetectionOptions options;
+  options.min_tags = 3;
+  const AprilGridDetection accepted = detect_aprilgrid(
+      render_aprilgrid(scene.camera, scene.target, scene.T_c_t, render), scene.target, scene.camera, options);
+  EXPECT_TRUE(accepted.accepted()) << accepted.why_rejected;
+  EXPECT_EQ(accepted.corners.size(), 12u);
+}
+
+TEST(AprilGridDetection, ATargetYamlThatDoesNotMatchTheBoardIsRejected) {
+  const Scene scene;
+  const GrayImage image = render_aprilgrid(scene.camera, scene.target, scene.T_c_t);
+  // A 4 × 4 grid: tags 16..35 lie outside it, and tags 0..15 would sit elsewhere on a 4 × 4 board.
+  const CalibrationTarget smaller(AprilGrid{4, 4, 0.088, 0.3});
+  const AprilGridDetection four = detect_aprilgrid(image, smaller, scene.camera);
+  EXPECT_EQ(four.tags_outside_grid, 20);
+  EXPECT_EQ(four.tags_found, 16);
+  EXPECT_EQ(four.rejection, FrameRejection::kInconsistentGeometry);
+  EXPECT_GT(four.homography_rms_px, 1.0);
+  EXPECT_TRUE(four.corners.empty());
+  // The right ids with the wrong spacing (0.25 instead of 0.3): 2 px per gap at this distance.
+  const CalibrationTarget other_spacing(AprilGrid{6, 6, 0.088, 0.25});
+  const AprilGridDetection spacing = detect_aprilgrid(image, other_spacing, scene.camera);
+  EXPECT_EQ(spacing.rejection, FrameRejection::kInconsistentGeometry) << spacing.homography_rms_px;
+  // The same board geometry is accepted without intrinsics too (pinhole: the homography is exact).
+  const AprilGridDetection pixels_only = detect_aprilgrid(image, scene.target);
+  EXPECT_TRUE(pixels_only.accepted()) << pixels_only.why_rejected;
+  EXPECT_LT(pixels_only.homography_rms_px, 0.2);
+}
+
+TEST(AprilGridDetection, TagsSeenTwiceAreIgnoredAndCounted) {
+  // Two copies of the board side by side: each half of the image is rendered with its principal
+  // point at that half's centre.
+  const CalibrationTarget target = tum_vi_board();
+  CameraIntrinsics left = camera_of(CameraModelKind::kPinhole);
+  CameraIntrinsics right = left;
+  left.parameters[2] = 128.0;
+  right.parameters[2] = 384.0;
+  const SE3d T_c_t = pose_looking_at_board(target, 1.25, 0.1, 0.0, 0.1);
+  const GrayImage a = render_aprilgrid(left, target, T_c_t);
+  GrayImage both = render_aprilgrid(right, target, T_c_t);
+  for (int v = 0; v < kSize; ++v) {
+    for (int u = 0; u < kSize / 2; ++u) both.at(u, v) = a.at(u, v);
+  }
+  const AprilGridDetection detection = detect_aprilgrid(both, target);
+  EXPECT_GE(detection.tags_seen_twice, 60);  // both copies of nearly every tag
+  EXPECT_EQ(detection.tags_seen_twice % 2, 0);
+  EXPECT_EQ(detection.rejection, FrameRejection::kTooFewTags);
+  EXPECT_TRUE(detection.corners.empty());
+}
+
+TEST(AprilGridDetection, BlankAndEmptyImagesGiveNoCorners) {
+  const CalibrationTarget target = tum_vi_board();
+  for (const std::uint8_t level : {std::uint8_t(0), std::uint8_t(128), std::uint8_t(255)}) {
+    const AprilGridDetection detection = detect_aprilgrid(GrayImage(kSize, kSize, level), target);
+    EXPECT_EQ(detection.rejection, FrameRejection::kTooFewTags) << int(level);
+    EXPECT_EQ(detection.tags_found, 0);
+    EXPECT_TRUE(detection.corners.empty());
+  }
+  const AprilGridDetection empty = detect_aprilgrid(GrayImage(), target);
+  EXPECT_EQ(empty.rejection, FrameRejection::kTooFewTags);
+  EXPECT_TRUE(empty.corners.empty());
+}
+
+TEST(AprilGridDetection, BadArgumentsNameTheValue) {
+  const CalibrationTarget board = tum_vi_board();
+  const CalibrationTarget checkerboard(calibration::Checkerboard{});
+  const GrayImage image(64, 64, 255);
+  EXPECT_NE(message_of<InvalidArgument>([&] { detect_aprilgrid(image, checkerboard); }).find("checkerboard"),
+            std::string::npos);
+  GrayImage broken = image;
+  broken.pixels.pop_back();
+  EXPECT_NE(message_of<InvalidArgument>([&] { detect_aprilgrid(broken, board); }).find("4095"), std::string::npos);
+  const CameraIntrinsics camera = camera_of(CameraModelKind::kPinhole);  // 512 × 512
+  EXPECT_NE(message_of<InvalidArgument>([&] { detect_aprilgrid(image, board, camera); }).find("512 x 512"),
+            std::string::npos);
+  AprilGridDetectionOptions options;
+  options.min_tags = 0;
+  EXPECT_NE(message_of<InvalidArgument>([&] { detect_aprilgrid(image, board, std::nullopt, options); }).find("min_tags 0"),
+            std::string::npos);
+  options = {};
+  options.max_homography_rms_px = -1.0;
+  EXPECT_NE(message_of<InvalidArgument>([&] { AprilGridDetector detector(board, options); }).find("-1"),
+            std::string::npos);
+  const CalibrationTarget too_many(AprilGrid{30, 20, 0.02, 0.3});  // 600 tags > 587 codes
+  EXPECT_NE(message_of<InvalidArgument>([&] { AprilGridDetector detector(too_many); }).find("587"), std::string::npos);
+
+  AprilGridRenderOptions render;
+  render.supersampling = 0;
+  EXPECT_NE(message_of<InvalidArgument>([&] { render_aprilgrid(camera, board, SE3d(), render); }).find("supersampling 0"),
+            std::string::npos);
+  render = {};
+  render.hidden_tags = {36};
+  EXPECT_NE(message_of<InvalidArgument>([&] { render_aprilgrid(camera, board, SE3d(), render); }).find("hidden tag 36"),
+            std::string::npos);
+  EXPECT_NE(message_of<InvalidArgument>([&] { render_aprilgrid(camera, checkerboard, SE3d()); }).find("checkerboard"),
+            std::string::npos);
+}
+
+// Pixel noise: as many grey levels as asked for, the same for the same seed; the detector still
+// places every corner it finds at its id.
+TEST(AprilGridRendering, NoiseIsSeededAndTheDetectorCopesWithIt) {
+  const Scene scene;
+  const GrayImage clean = render_aprilgrid(scene.camera, scene.target, scene.T_c_t);
+  AprilGridRenderOptions options;
+  options.noise_sigma = 3.0;
+  options.noise_seed = 7;
+  const GrayImage noisy = render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options);
+  EXPECT_EQ(noisy.pixels, render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options).pixels);
+  options.noise_seed = 8;
+  EXPECT_NE(noisy.pixels, render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options).pixels);
+  // The standard deviation of the difference over the mid-grey background (no clipping there).
+  double sum = 0.0, sum_squares = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < clean.pixels.size(); ++i) {
+    if (clean.pixels[i] != 128) continue;
+    const double difference = double(noisy.pixels[i]) - 128.0;
+    sum += difference;
+    sum_squares += difference * difference;
+    ++count;
+  }
+  ASSERT_GT(count, 50000);
+  const double mean = sum / count;
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  EXPECT_NEAR(std::sqrt(sum_squares / count - mean * mean), 3.0, 0.05);  // rounding adds 1/12 to the variance
+
+  const AprilGridDetection detection = detect_aprilgrid(noisy, scene.target, scene.camera);
+  ASSERT_TRUE(detection.accepted()) << detection.why_rejected;
+  Accuracy accuracy;
+  accumulate(detection, scene.camera, scene.target, scene.T_c_t, &accuracy);
+  std::printf("[ vision   ] pinhole-none with noise sigma 3: corners %d of %d, RMS %.4f px\n", accuracy.detected,
+              accuracy.visible, accuracy.rms());
+  EXPECT_EQ(accuracy.wrong_ids, 0);
+  EXPECT_GE(accuracy.detected, 0.9 * accuracy.visible);
+
+  options.noise_sigma = -1.0;
+  EXPECT_NE(message_of<InvalidArgument>([&] { render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options); })
+                .find("noise_sigma -1"),
+            std::string::npos);
+}
+
+TEST(AprilGridRendering, FromBehindTheBoardIsBlankAndTheDetectorFindsNothing) {
+  const Scene scene;
+  // The same camera mirrored through the board's plane: it sees the back of the paper.
+  const SE3d flip(SO3d(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))), Eigen::Vector3d::Zero());
+  const SE3d T_c_t = scene.T_c_t * flip;
+  const GrayImage image = render_aprilgrid(scene.camera, scene.target, T_c_t);
+  EXPECT_EQ(std::count(image.pixels.begin(), image.pixels.end(), std::uint8_t(0)), 0);  // no black anywhere
+  EXPECT_GT(std::count(image.pixels.begin(), image.pixels.end(), std::uint8_t(255)), 10000);
+  EXPECT_EQ(detect_aprilgrid(image, scene.target).tags_found, 0);
+}
+
+}  // namespace
+}  // namespace liespline::vision
