@@ -3,8 +3,9 @@
 // or a checkerboard (its inner corners), with Kalibr's corner numbering, so that corner ids in a
 // corner-observation file mean the same point as in Kalibr.
 //
-// The target frame: x along the columns, y along the rows, z = 0 on the board (z points into
-// the board, as in Kalibr). Positions are in metres.
+// The target frame: x along the columns, y along the rows, z = 0 on the board, the printed
+// pattern facing +z (seen from its front, x points right and y up, tag 0 at the bottom left,
+// as in Kalibr; vision/aprilgrid_pattern.hpp says how that was checked). Positions are in metres.
 //
 //  * AprilGrid (tagCols × tagRows tags): a grid of (2·tagRows) × (2·tagCols) corners, id =
 //    row·(2·tagCols) + col; corner (row, col) sits at
