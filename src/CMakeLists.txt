@@ -85,20 +85,23 @@ if(LIESPLINE_BUILD_CERES)
   install(DIRECTORY ${generated_include}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 
-# ---- vision: AprilGrid rendering and detection (compiled); OpenCV (core, imgproc, aruco: the
-# tag36h11 codes the renderer draws) and libapriltag (the detector) stay private, out of the public
+# ---- vision: AprilGrid rendering and detection, ASL image folders (compiled); OpenCV (core,
+# imgproc, aruco: the tag36h11 codes the renderer draws; imgcodecs: PNG decoding,
+# vision/image_file.hpp says why) and libapriltag (the detector) stay private, out of the public
 # headers (vision/gray_image.hpp says why). Not installed yet: an installed static library would
 # make every consumer find OpenCV and libapriltag too. ----
 option(LIESPLINE_BUILD_VISION "Build the vision layer (liespline::vision, needs OpenCV with aruco and libapriltag)" ON)
 if(LIESPLINE_BUILD_VISION)
-  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc aruco)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs aruco)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag>=3.1)
   add_library(liespline_vision STATIC vision/aprilgrid_pattern.cpp vision/aprilgrid_renderer.cpp
-    vision/aprilgrid_detector.cpp)
+    vision/aprilgrid_detector.cpp vision/image_file.cpp vision/asl_images.cpp)
   add_library(liespline::vision ALIAS liespline_vision)
   set_target_properties(liespline_vision PROPERTIES EXPORT_NAME vision POSITION_INDEPENDENT_CODE ON)
-  target_link_libraries(liespline_vision PUBLIC liespline::core PRIVATE opencv_core opencv_imgproc opencv_aruco PkgConfig::APRILTAG)
+  # liespline::io: the io types of the detections (CornerFrame) and data.csv's line reader and errors.
+  target_link_libraries(liespline_vision PUBLIC liespline::core liespline::io
+    PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_aruco PkgConfig::APRILTAG)
   target_include_directories(liespline_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   # The renderer's loop is fixed-size Eigen arithmetic per sample, about 20 times slower at -O0:
   # the sanitizer suite's -O0 would take minutes to draw the tests' 512 × 512 frames. -O1 keeps
