@@ -28,6 +28,12 @@ add_executable(liespline
 target_link_libraries(liespline PRIVATE liespline::fit liespline::io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(liespline PRIVATE LIESPLINE_VERSION="${PROJECT_VERSION}"
   LIESPLINE_SOURCE_PLOTS_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py")
+# `liespline detect` needs the vision layer (OpenCV, libapriltag); without it the tool has no detect.
+if(TARGET liespline::vision)
+  target_sources(liespline PRIVATE detect_command.cpp)
+  target_link_libraries(liespline PRIVATE liespline::vision)
+  target_compile_definitions(liespline PRIVATE LIESPLINE_HAVE_VISION)
+endif()
 install(TARGETS liespline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `demo --plot` and `calibrate --plot` find their figure scripts beside an installed tool: PREFIX/share/liespline/.
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/liespline_plots.py
