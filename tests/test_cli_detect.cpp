@@ -1,8 +1,9 @@
 // `liespline detect` on a small ASL folder rendered at known poses (2 cameras × 6 images, 512 × 512:
-// cam0 an undistorted pinhole, cam1 TUM-VI's equidistant fisheye; one image a 16-bit PNG): the corners it writes against the exact projections (RMS < 0.1 px, no
-// wrong ids), the same file for 1 and 2 threads, the summary's counts, and the bad input it must
-// name: a missing image, a corrupt PNG, rows out of order, an empty folder, an image of the wrong
-// size, a target yaml of another board.
+// cam0 an undistorted pinhole, cam1 TUM-VI's equidistant fisheye; one image a 16-bit PNG, one a
+// colour PNG): the corners it writes against the exact projections (RMS < 0.1 px, no wrong ids),
+// the same file for 1 and 2 threads, the summary's counts, and the bad input it must name: a
+// missing image, a corrupt PNG, rows out of order, empty folders, a gap in the camera folders, an
+// image of the wrong size, a target yaml of another board.
 
 #include <cmath>
 #include <cstdint>
@@ -38,6 +39,7 @@ constexpr int kImagesPerCamera = 6;
 constexpr TimeNs kFirstStamp = 1'403'715'273'262'142'976;  // EuRoC-like stamps
 constexpr TimeNs kFramePeriod = 50'000'000;
 constexpr int kSixteenBitCamera = 1, kSixteenBitImage = 2;  // written as a 16-bit PNG
+constexpr int kColourCamera = 0, kColourImage = 1;          // written as a BGR PNG
 
 struct View {
   int camera;
@@ -70,10 +72,13 @@ const std::vector<View>& rendered_views() {
   return views;
 }
 
-void write_png(const fs::path& path, const vision::GrayImage& image, bool sixteen_bit) {
+enum class PngKind { kGray8, kGray16, kColour };
+
+void write_png(const fs::path& path, const vision::GrayImage& image, PngKind kind = PngKind::kGray8) {
   cv::Mat gray(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
   cv::Mat written = gray;
-  if (sixteen_bit) gray.convertTo(written, CV_16UC1, 257.0);  // g -> 257 g: its top byte is g
+  if (kind == PngKind::kGray16) gray.convertTo(written, CV_16UC1, 257.0);  // g -> 257 g: its top byte is g
+  if (kind == PngKind::kColour) cv::merge(std::vector<cv::Mat>{gray, gray, gray}, written);
   ASSERT_TRUE(cv::imwrite(path.string(), written)) << path;
 }
 
@@ -91,7 +96,10 @@ class CliDetect : public test::CliTest {
         const View& view = rendered_views()[std::size_t(c * kImagesPerCamera + k)];
         const std::string name = std::to_string(view.t_ns) + ".png";
         csv << view.t_ns << "," << name << "\n";
-        write_png(cam / "data" / name, view.image, c == kSixteenBitCamera && k == kSixteenBitImage);
+        const PngKind kind = c == kSixteenBitCamera && k == kSixteenBitImage ? PngKind::kGray16
+                             : c == kColourCamera && k == kColourImage      ? PngKind::kColour
+                                                                            : PngKind::kGray8;
+        write_png(cam / "data" / name, view.image, kind);
       }
     }
     io::KalibrCamchain chain;
@@ -191,6 +199,19 @@ TEST_F(CliDetect, WithoutCamchainEveryCameraFolderIsRead) {
   EXPECT_EQ(r.out.find("cam1"), std::string::npos) << r.out;
 }
 
+TEST_F(CliDetect, GapInTheCameraFoldersIsNamed) {
+  fs::rename(mav0_ / "cam1", mav0_ / "cam2");
+  const test::ToolRun r = run("detect --cams-dir " + quoted(mav0_) + " --target " + quoted(dir_ / "aprilgrid.yaml") +
+                              " --out " + quoted(dir_ / "corners.csv"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("'" + mav0_.string() + "' has cam2 but no cam1"), std::string::npos) << r.err;
+  // With a camchain of two cameras, cam1 is required by name.
+  const test::ToolRun with_chain = detect("corners.csv");
+  EXPECT_EQ(with_chain.status, 1);
+  EXPECT_NE(with_chain.err.find("camera folder '" + (mav0_ / "cam1").string() + "' does not exist"), std::string::npos)
+      << with_chain.err;
+}
+
 TEST_F(CliDetect, MissingImageIsNamedWithItsRow) {
   fs::remove(image_path(1, 3));
   const test::ToolRun r = detect("corners.csv");
@@ -256,7 +277,7 @@ TEST_F(CliDetect, EmptyFoldersAreNamed) {
 }
 
 TEST_F(CliDetect, ImageOfAnotherSizeThanTheCamchainIsNamed) {
-  write_png(image_path(1, 0), vision::GrayImage(640, 480, 200), false);
+  write_png(image_path(1, 0), vision::GrayImage(640, 480, 200));
   const test::ToolRun r = detect("corners.csv");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("image '" + image_path(1, 0).string() + "'"), std::string::npos) << r.err;

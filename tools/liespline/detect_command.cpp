@@ -242,7 +242,7 @@ void add_detect_command(CLI::App& app) {
                   "resolution, and the frames' geometry check runs on the intrinsics' bearings (exact for fisheye "
                   "lenses; without it the check fits pixels, exact for undistorted images only)")
       ->type_name("camchain.yaml");
-  cmd->add_option("--threads", o->threads, "detection threads (one detector each)")
+  cmd->add_option("--threads", o->threads, "detection threads, one detector each (default: the hardware's threads)")
       ->check(integer_in(1, 1024))
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress bar and no summary (errors and warnings are still printed)");
