@@ -231,6 +231,16 @@ TEST_F(CliDetect, CorruptPngIsNamed) {
     EXPECT_NE(r.err.find((mav0_ / "cam0" / "data.csv").string() + ":6"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "corners.csv"));
   }
+  // A PNG cut off halfway (its header intact, the pixel data short).
+  const std::string whole = test::read_text(image_path(1, 2));
+  test::write_text(image_path(0, 4), test::read_text(image_path(0, 3)));
+  test::write_text(image_path(1, 2), whole.substr(0, whole.size() / 2));
+  const test::ToolRun truncated = detect("corners.csv");
+  EXPECT_EQ(truncated.status, 1);
+  EXPECT_NE(truncated.err.find("image '" + image_path(1, 2).string() + "' (listed at " +
+                               (mav0_ / "cam1" / "data.csv").string() + ":4) cannot be decoded"),
+            std::string::npos)
+      << truncated.err;
 }
 
 TEST_F(CliDetect, RowsOutOfOrderAreNamed) {
