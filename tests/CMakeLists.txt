@@ -177,9 +177,14 @@ endif()
 if(TARGET liespline::vision)
   liespline_add_test(test_vision_aprilgrid liespline::vision LABEL vision)
   liespline_short_fits_in_slow_builds(test_vision_aprilgrid)  # one rendered view per camera model
-  # `liespline detect` on an ASL folder of rendered images, which the test writes as PNG (imgcodecs).
+  # Image files and ASL camera folders; the tests write their PNGs with OpenCV's imgcodecs.
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+  liespline_add_test(test_vision_images liespline::vision opencv_core opencv_imgcodecs LABEL vision)
+  if(TARGET test_vision_images)
+    target_include_directories(test_vision_images SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  endif()
+  # `liespline detect` on an ASL folder of rendered images, written as PNG.
   if(TARGET liespline)
-    find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
     liespline_add_cli_test(test_cli_detect liespline::vision opencv_core opencv_imgcodecs)
     target_include_directories(test_cli_detect SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   endif()
