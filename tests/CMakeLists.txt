@@ -187,5 +187,6 @@ if(TARGET liespline::vision)
   if(TARGET liespline)
     liespline_add_cli_test(test_cli_detect liespline::vision opencv_core opencv_imgcodecs)
     target_include_directories(test_cli_detect SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    liespline_short_fits_in_slow_builds(test_cli_detect)  # fewer rendered views
   endif()
 endif()

@@ -1,9 +1,9 @@
-// `liespline detect` on a small ASL folder rendered at known poses (2 cameras × 6 images, 512 × 512:
-// cam0 an undistorted pinhole, cam1 TUM-VI's equidistant fisheye; one image a 16-bit PNG, one a
-// colour PNG): the corners it writes against the exact projections (RMS < 0.1 px, no wrong ids),
-// the same file for 1 and 2 threads, the summary's counts, and the bad input it must name: a
-// missing image, a corrupt PNG, rows out of order, empty folders, a gap in the camera folders, an
-// image of the wrong size, a target yaml of another board.
+// `liespline detect` on a small ASL folder rendered at known poses (2 cameras × 6 images, 3 in
+// sanitizer builds, 512 × 512: cam0 an undistorted pinhole, cam1 TUM-VI's equidistant fisheye; one
+// image a 16-bit PNG, one a colour PNG): the corners it writes against the exact projections
+// (RMS < 0.1 px, no wrong ids), the same file for 1 and 2 threads, the summary's counts, and the
+// bad input it must name: a missing image, a corrupt or truncated PNG, rows out of order, empty
+// folders, a gap in the camera folders, an image of the wrong size, a target yaml of another board.
 
 #include <cmath>
 #include <cstdint>
@@ -35,7 +35,14 @@ using calibration::AprilGrid;
 using calibration::CalibrationTarget;
 using test::quoted;
 
+// Sanitizer and unoptimised builds draw fewer views (rendering is there about 30 times slower,
+// 4 s a view); the checks stay the same.
+#ifdef LIESPLINE_SHORT_FITS
+constexpr int kImagesPerCamera = 3;
+#else
 constexpr int kImagesPerCamera = 6;
+#endif
+const std::string kImages = std::to_string(kImagesPerCamera) + " images";
 constexpr TimeNs kFirstStamp = 1'403'715'273'262'142'976;  // EuRoC-like stamps
 constexpr TimeNs kFramePeriod = 50'000'000;
 constexpr int kSixteenBitCamera = 1, kSixteenBitImage = 2;  // written as a 16-bit PNG
@@ -131,8 +138,8 @@ class CliDetect : public test::CliTest {
 TEST_F(CliDetect, CornersMatchTheExactProjections) {
   const test::ToolRun r = detect("corners.csv", "--threads 2");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("cam0: 6 images, 6 frames accepted, 0 rejected"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("cam1: 6 images, 6 frames accepted, 0 rejected"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cam0: " + kImages + ", " + std::to_string(kImagesPerCamera) + " frames accepted, 0 rejected"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cam1: " + kImages + ", " + std::to_string(kImagesPerCamera) + " frames accepted, 0 rejected"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0 outside the grid, 0 seen twice"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frames/s"), std::string::npos) << r.out;
 
@@ -144,7 +151,7 @@ TEST_F(CliDetect, CornersMatchTheExactProjections) {
   limits.corner_count = target.corner_count();
   limits.camera_count = 2;
   const std::vector<io::CornerFrame> frames = io::read_corner_observations(dir_ / "corners.csv", limits);
-  ASSERT_EQ(frames.size(), 12u);
+  ASSERT_EQ(frames.size(), 2u * kImagesPerCamera);
   int corners = 0, wrong_ids = 0;
   std::map<int, int> corners_per_camera;
   std::map<int, double> squares_per_camera;
@@ -166,7 +173,7 @@ TEST_F(CliDetect, CornersMatchTheExactProjections) {
   }
   EXPECT_EQ(wrong_ids, 0) << "of " << corners;
   for (int c = 0; c < 2; ++c) {
-    ASSERT_GT(corners_per_camera[c], 6 * 100) << "cam" << c;  // of 6 × 144: most corners of each view
+    ASSERT_GT(corners_per_camera[c], kImagesPerCamera * 100) << "cam" << c;  // of 144 a view: most of them
     const double rms = std::sqrt(squares_per_camera[c] / corners_per_camera[c]);
     std::printf("cam%d: %d corners, RMS %.4f px against the exact projections\n", c, corners_per_camera[c], rms);
     EXPECT_LT(rms, 0.1) << "cam" << c;
@@ -195,7 +202,7 @@ TEST_F(CliDetect, WithoutCamchainEveryCameraFolderIsRead) {
   const test::ToolRun r = run("detect --cams-dir " + quoted(mav0_) + " --target " + quoted(dir_ / "aprilgrid.yaml") +
                               " --out " + quoted(dir_ / "corners.csv"));
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("cam0: 6 images"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cam0: " + kImages), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("cam1"), std::string::npos) << r.out;
 }
 
@@ -213,32 +220,32 @@ TEST_F(CliDetect, GapInTheCameraFoldersIsNamed) {
 }
 
 TEST_F(CliDetect, MissingImageIsNamedWithItsRow) {
-  fs::remove(image_path(1, 3));
+  fs::remove(image_path(1, 2));
   const test::ToolRun r = detect("corners.csv");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find((mav0_ / "cam1" / "data.csv").string() + ":5:"), std::string::npos) << r.err;  // header + row 4
-  EXPECT_NE(r.err.find(image_path(1, 3).string() + "' does not exist"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((mav0_ / "cam1" / "data.csv").string() + ":4:"), std::string::npos) << r.err;  // header + row 3
+  EXPECT_NE(r.err.find(image_path(1, 2).string() + "' does not exist"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "corners.csv"));
 }
 
 TEST_F(CliDetect, CorruptPngIsNamed) {
-  test::write_text(image_path(0, 4), "\x89PNG\r\n\x1a\n this is not an image, only garbage bytes \x01\x02\x03");
+  test::write_text(image_path(0, 2), "\x89PNG\r\n\x1a\n this is not an image, only garbage bytes \x01\x02\x03");
   for (const char* threads : {"1", "2"}) {
     const test::ToolRun r = detect("corners.csv", std::string("--threads ") + threads);
     EXPECT_EQ(r.status, 1) << threads;
-    EXPECT_NE(r.err.find("image '" + image_path(0, 4).string() + "'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("image '" + image_path(0, 2).string() + "'"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("cannot be decoded"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find((mav0_ / "cam0" / "data.csv").string() + ":6"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find((mav0_ / "cam0" / "data.csv").string() + ":4"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "corners.csv"));
   }
   // A PNG cut off halfway (its header intact, the pixel data short).
-  const std::string whole = test::read_text(image_path(1, 2));
-  test::write_text(image_path(0, 4), test::read_text(image_path(0, 3)));
-  test::write_text(image_path(1, 2), whole.substr(0, whole.size() / 2));
+  const std::string whole = test::read_text(image_path(1, 1));
+  test::write_text(image_path(0, 2), test::read_text(image_path(0, 1)));
+  test::write_text(image_path(1, 1), whole.substr(0, whole.size() / 2));
   const test::ToolRun truncated = detect("corners.csv");
   EXPECT_EQ(truncated.status, 1);
-  EXPECT_NE(truncated.err.find("image '" + image_path(1, 2).string() + "' (listed at " +
-                               (mav0_ / "cam1" / "data.csv").string() + ":4) cannot be decoded"),
+  EXPECT_NE(truncated.err.find("image '" + image_path(1, 1).string() + "' (listed at " +
+                               (mav0_ / "cam1" / "data.csv").string() + ":3) cannot be decoded"),
             std::string::npos)
       << truncated.err;
 }
@@ -301,7 +308,7 @@ TEST_F(CliDetect, TargetOfAnotherBoardIsAnError) {
                                             "tagSpacing: 0.3\n";
   const test::ToolRun r = detect("corners.csv");
   EXPECT_EQ(r.status, 1) << r.out;
-  EXPECT_NE(r.err.find("the target " + (dir_ / "aprilgrid.yaml").string() + " matches none of the 12 images"),
+  EXPECT_NE(r.err.find("the target " + (dir_ / "aprilgrid.yaml").string() + " matches none of the " + std::to_string(2 * kImagesPerCamera) + " images"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find(" outside the grid"), std::string::npos) << r.err;
