@@ -153,6 +153,9 @@ if(TARGET liespline)
   liespline_add_cli_test(test_cli_outputs liespline::fit)  # FitOptions{}: the defaults --help must show
   # simulate --calibration, then calibrate: the truth within the posterior sigma, the outputs, bad input.
   liespline_add_cli_test(test_cli_calibrate liespline::fit)  # CameraImuCalibrationOptions{}: --help's defaults
+  # simulate --calibration --render: the ASL folder, its images detected (liespline::vision's detector).
+  liespline_add_cli_test(test_cli_simulate_render liespline::vision)
+  liespline_short_fits_in_slow_builds(test_cli_simulate_render)  # a shorter end-to-end recording
   liespline_short_fits_in_slow_builds(test_cli_demo)
   liespline_short_fits_in_slow_builds(test_cli_readers)
   liespline_short_fits_in_slow_builds(test_cli_calibrate)

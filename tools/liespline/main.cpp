@@ -25,9 +25,7 @@ int main(int argc, char** argv) {
   liespline::cli::add_fit_command(app);
   liespline::cli::add_demo_command(app);
   liespline::cli::add_calibrate_command(app);
-#ifdef LIESPLINE_HAVE_VISION
   liespline::cli::add_detect_command(app);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 // built-in motion), written in dataset formats, seeded and reproducible; with --calibration a
 // camera–IMU calibration recording (calibration_recording.hpp) instead.
 
+#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -10,10 +11,12 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include "calibration_recording.hpp"
 #include "liespline/io/text_parsing.hpp"
 #include "number_checks.hpp"
+#include "rendered_recording.hpp"
 #include "simulation_scenario.hpp"
 #include "subcommands.hpp"
 #include "usage_error.hpp"
@@ -45,6 +48,8 @@ struct SimulateOptions {
   std::optional<std::string> target_path;
   double camera_rate_hz = 20.0;
   double pixel_sigma_px = 0.5;
+  bool render = false;
+  RenderSettings render_settings;
 };
 
 void run_simulate_calibration(const SimulateOptions& options) {
@@ -57,6 +62,12 @@ void run_simulate_calibration(const SimulateOptions& options) {
   }
   const calibration::CalibrationTarget target = recording_target(options.target_path);
   check_output_paths(calibration_recording_output_paths("--out-dir", options.out_dir, target.type()));
+  if (options.render) {
+    if (target.type() != calibration::TargetType::kAprilGrid) {
+      throw_usage_error("--render: the renderer draws AprilGrids only; --target is a checkerboard");
+    }
+    check_rendered_folder(options.out_dir);
+  }
   CalibrationRecordingSettings settings;
   settings.camchain_path = options.camchain_path;
   settings.duration_s = options.duration_s;
@@ -70,7 +81,19 @@ void run_simulate_calibration(const SimulateOptions& options) {
   settings.seed = options.seed;
 
   const CalibrationRecording recording = simulate_calibration_recording(settings, target);
+  // The images first, staged: the recording's files and its images are written all or none.
+  std::optional<StagedImageFolder> images;
+  if (options.render) {
+    // A progress line on a terminal, rewritten in place: thousands of images take a while.
+    const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
+    images.emplace(render_recording_images(recording, options.out_dir, options.render_settings,
+                                           [show](std::size_t done, std::size_t total) {
+                                             if (show) std::fprintf(stderr, "\rrendering images %zu / %zu", done, total);
+                                             if (show && done == total) std::fprintf(stderr, "\n");
+                                           }));
+  }
   const CalibrationRecordingFiles files = write_calibration_recording(recording, options.out_dir);
+  if (images) images->commit();
   if (options.quiet) return;
   const auto& simulated = recording.simulated;
   std::size_t corners = 0;
@@ -88,6 +111,11 @@ void run_simulate_calibration(const SimulateOptions& options) {
             << "  " << files.truth_camchain.string() << "  the true T_cam_imu, timeshift_cam_imu, T_cn_cnm1\n"
             << "  " << files.truth.string() << "  gravity, biases, T_c_i and tau_c per camera\n"
             << "  " << files.trajectory.string() << "  the true IMU trajectory T_w_i (world = target frame)\n";
+  if (images) {
+    std::cout << "  " << images->target().string() << "  " << images->images()
+              << " rendered images (ASL folders camN/data.csv, camN/data/<t>.png; imu0/data.csv), noise sigma "
+              << options.render_settings.noise_sigma << " grey levels\n";
+  }
 }
 
 void run_simulate(const SimulateOptions& options) {
@@ -159,7 +187,10 @@ constexpr const char* kFooter =
     "  truth-camchain-imucam.yaml  the chain with the true T_cam_imu, timeshift_cam_imu and T_cn_cnm1\n"
     "  truth.json                  gravity, biases at the first and last IMU sample, T_c_i (4x4) and\n"
     "                              timeshift_cam_imu_ns per camera, the trajectory's file name\n"
-    "  truth-trajectory.json       the true IMU trajectory T_w_i (liespline-spline/1, R3xSO3)";
+    "  truth-trajectory.json       the true IMU trajectory T_w_i (liespline-spline/1, R3xSO3)\n"
+    "With --render also mav0/ (an ASL folder, as EuRoC and TUM-VI ship calibration sequences): camN/data.csv\n"
+    "(#timestamp [ns],filename; camera N's clock), camN/data/<timestamp>.png (8-bit grayscale, the AprilGrid\n"
+    "rendered at every exposure, global shutter, --render-noise) and imu0/data.csv (the IMU, as imu0.csv).";
 
 /// The options that only --calibration takes.
 std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions& options) {
@@ -176,6 +207,17 @@ std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions
           ->capture_default_str(),
       sim->add_option("--pixel-sigma", options.pixel_sigma_px, "--calibration: corner noise per pixel axis [px]")
           ->check(non_negative_number())
+          ->capture_default_str(),
+      sim->add_flag("--render", options.render,
+                    "--calibration: also render every exposure of every camera (AprilGrid only) into the ASL "
+                    "folder mav0/ in --out-dir (camN/data.csv, camN/data/<timestamp>.png, imu0/data.csv), as a "
+                    "EuRoC or TUM-VI calibration sequence ships; mav0 must not exist yet"),
+      sim->add_option("--render-noise", options.render_settings.noise_sigma,
+                      "--render: Gaussian pixel noise of the images [grey levels]")
+          ->check(non_negative_number())
+          ->capture_default_str(),
+      sim->add_option("--render-threads", options.render_settings.threads, "--render: images rendered at once")
+          ->check(CLI::Range(1, 256))
           ->capture_default_str()};
 }
 

@@ -27,10 +27,8 @@ void add_demo_command(CLI::App& app);
 /// camera–IMU extrinsics and time shifts (Kalibr camchain-imucam.yaml)
 void add_calibrate_command(CLI::App& app);
 
-#ifdef LIESPLINE_HAVE_VISION
 /// `liespline detect --cams-dir mav0 --target aprilgrid.yaml --out corners.csv [--cams Y] [...]`:
-/// AprilGrid corners of an ASL recording's images (only with the vision layer)
+/// AprilGrid corners of an ASL recording's images
 void add_detect_command(CLI::App& app);
-#endif
 
 }  // namespace liespline::cli

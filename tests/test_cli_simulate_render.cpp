@@ -1,0 +1,200 @@
+// `liespline simulate --calibration --render`: the ASL folder (camN/data.csv, camN/data/<t>.png,
+// imu0/data.csv) with one image per exposure and camera, whose AprilGrid the detector finds where
+// corners.csv says the corners are (--pixel-sigma 0: the exact projections), with no wrong ids;
+// the same images whatever the thread count; an existing mav0 refused before anything is written;
+// and end to end, render → detect → calibrate: the true T_c_i and τ_c within 3σ.
+
+#include <cmath>
+#include <numbers>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "liespline/core/time.hpp"
+#include "liespline/io/corner_observations.hpp"
+#include "liespline/io/euroc.hpp"
+#include "liespline/io/kalibr_camchain.hpp"
+#include "liespline/io/kalibr_target.hpp"
+#include "liespline/vision/aprilgrid_detector.hpp"
+#include "liespline/vision/image_file.hpp"
+#include "test_support/cli_fixture.hpp"
+
+namespace liespline {
+namespace {
+
+namespace fs = std::filesystem;
+using test::quoted;
+using test::read_text;
+
+using SimulateRender = test::CliTest;
+
+std::vector<std::uint8_t> read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The rows of an ASL data.csv after its header.
+std::vector<std::string> index_rows(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> rows;
+  std::getline(in, line);
+  EXPECT_EQ(line, "#timestamp [ns],filename") << path;
+  while (std::getline(in, line)) rows.push_back(line);
+  return rows;
+}
+
+// Four exposures per second for 1 s: a few images per camera, enough to see every check.
+constexpr const char* kRecording = "simulate --calibration --render --duration 1.2 --camera-rate 4 --pixel-sigma 0 "
+                                   "--render-noise 2 --seed 5 --quiet";
+
+TEST_F(SimulateRender, AnAslFolderWhoseImagesShowTheCornersOfTheRecording) {
+  const fs::path out = dir_ / "rec";
+  const test::ToolRun r = run(std::string(kRecording) + " --render-threads 2 --out-dir " + quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json truth = nlohmann::json::parse(read_text(out / "truth.json"));
+  const std::size_t exposures = truth["exposures"];
+  ASSERT_GT(exposures, 2u);
+  const io::KalibrCamchain chain = io::read_kalibr_camchain(out / "camchain.yaml");
+  const calibration::CalibrationTarget target = io::read_kalibr_target(out / "aprilgrid.yaml");
+  ASSERT_EQ(chain.cameras.size(), 2u);
+
+  // Every exposure of every camera has its row and its image, stamped on the camera's clock.
+  std::map<std::pair<int, TimeNs>, fs::path> images;
+  for (int c = 0; c < 2; ++c) {
+    const fs::path dir = out / "mav0" / ("cam" + std::to_string(c));
+    const std::vector<std::string> rows = index_rows(dir / "data.csv");
+    ASSERT_EQ(rows.size(), exposures) << "cam" << c;
+    for (const std::string& row : rows) {
+      const std::string stamp = row.substr(0, row.find(','));
+      EXPECT_EQ(row, stamp + "," + stamp + ".png");
+      EXPECT_TRUE(fs::is_regular_file(dir / "data" / (stamp + ".png"))) << row;
+      images[{c, std::stoll(stamp)}] = dir / "data" / (stamp + ".png");
+    }
+  }
+  EXPECT_EQ(io::read_euroc_imu(out / "mav0" / "imu0" / "data.csv").samples.size(),
+            io::read_euroc_imu(out / "imu0.csv").samples.size());
+
+  // The detector on the images against corners.csv, which holds the exact projections here.
+  const std::vector<io::CornerFrame> frames = io::read_corner_observations(out / "corners.csv");
+  ASSERT_FALSE(frames.empty());
+  double sum = 0.0;
+  std::size_t found = 0, expected = 0, wrong = 0;
+  for (const io::CornerFrame& frame : frames) {
+    const auto image_path = images.find({frame.camera, frame.t_ns});
+    ASSERT_NE(image_path, images.end()) << "no image for the frame at " << frame.t_ns << " of cam" << frame.camera;
+    const vision::GrayImage image = vision::read_gray_image(image_path->second);
+    const CameraIntrinsics& camera = chain.cameras[std::size_t(frame.camera)].intrinsics;
+    ASSERT_EQ(image.width, camera.width);
+    ASSERT_EQ(image.height, camera.height);
+    const vision::AprilGridDetection detection = vision::detect_aprilgrid(image, target, camera);
+    std::map<int, Eigen::Vector2d> exact;
+    for (const io::CornerPixel& c : frame.corners) exact[c.corner_id] = c.pixel;
+    expected += frame.corners.size();
+    for (const io::CornerPixel& c : detection.corners) {
+      const auto truth_pixel = exact.find(c.corner_id);
+      // A corner the simulator left out (outside the image, its frame's view limits) may still be
+      // drawn; only the ones it kept have a reference.
+      if (truth_pixel == exact.end()) continue;
+      const double error = (c.pixel - truth_pixel->second).norm();
+      if (error > 1.0) ++wrong;
+      sum += error * error;
+      ++found;
+    }
+  }
+  ASSERT_GT(found, 0u);
+  const double rms = std::sqrt(sum / double(found));
+  std::cout << "rendered recording: " << found << " of " << expected << " corners found in " << frames.size()
+            << " frames, RMS " << rms << " px, " << wrong << " beyond 1 px\n";
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_LT(rms, 0.1);
+  EXPECT_GT(double(found), 0.8 * double(expected));
+
+  // One thread draws the same images (one noise stream per image).
+  const fs::path again = dir_ / "again";
+  ASSERT_EQ(run(std::string(kRecording) + " --render-threads 1 --out-dir " + quoted(again)).status, 0);
+  for (const auto& [key, path] : images) {
+    const fs::path other = again / fs::relative(path, out);
+    EXPECT_EQ(read_bytes(other), read_bytes(path)) << other;
+  }
+}
+
+// Sanitizer and Debug builds (LIESPLINE_SHORT_FITS) draw an image in seconds, not milliseconds: a
+// shorter, sparser recording there (the checks are the same).
+#ifdef LIESPLINE_SHORT_FITS
+constexpr const char* kEndToEnd = "--duration 3 --camera-rate 6";
+#else
+constexpr const char* kEndToEnd = "--duration 6 --camera-rate 10";
+#endif
+
+// The images of a rendered recording, through detect and calibrate: the calibration from the
+// detected corners has the truth within 3σ, as from the simulated corners (test_cli_calibrate).
+// The detector's corners are good to ~0.08 px (docs/detection.md): calibrate gets σ = 0.1 px.
+TEST_F(SimulateRender, RenderDetectCalibrateRecoversTheTruth) {
+  const fs::path rec = dir_ / "rec", corners = dir_ / "detected.csv", out = dir_ / "camchain-imucam.yaml",
+                 report = dir_ / "report.json";
+  ASSERT_EQ(run(std::string("simulate --calibration --render ") + kEndToEnd + " --seed 11 --quiet --out-dir " +
+                quoted(rec)).status,
+            0);
+  const test::ToolRun detect = run("detect --cams-dir " + quoted(rec / "mav0") + " --target " +
+                                   quoted(rec / "aprilgrid.yaml") + " --cams " + quoted(rec / "camchain.yaml") +
+                                   " --quiet --out " + quoted(corners));
+  ASSERT_EQ(detect.status, 0) << detect.err;
+  const test::ToolRun calibrate =
+      run("calibrate --target " + quoted(rec / "aprilgrid.yaml") + " --cams " + quoted(rec / "camchain.yaml") +
+          " --imu " + quoted(rec / "imu.yaml") + " --imu-data " + quoted(rec / "mav0" / "imu0" / "data.csv") +
+          " --corners " + quoted(corners) + " --pixel-sigma 0.1 --quiet --out " + quoted(out) + " --report-json " +
+          quoted(report));
+  ASSERT_EQ(calibrate.status, 0) << calibrate.err;
+  EXPECT_TRUE(calibrate.err.empty()) << calibrate.err;  // no warning
+  const io::KalibrCamchain truth = io::read_kalibr_camchain(rec / "truth-camchain-imucam.yaml");
+  const io::KalibrCamchain ours = io::read_kalibr_camchain(out);
+  const nlohmann::json result = nlohmann::json::parse(read_text(report))["result"];
+  ASSERT_EQ(ours.cameras.size(), 2u);
+  for (std::size_t c = 0; c < 2; ++c) {
+    SCOPED_TRACE("cam" + std::to_string(c));
+    const nlohmann::json& camera = result["cameras"][c];
+    ASSERT_TRUE(camera["camera_from_imu_sigma"].is_object()) << camera.dump();
+    const Eigen::Matrix<double, 6, 1> delta =
+        (ours.cameras[c].T_cam_imu->pose.inverse() * truth.cameras[c].T_cam_imu->pose).log();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(std::abs(delta[i]), 3.0 * camera["camera_from_imu_sigma"]["translation"][i].get<double>()) << i;
+      EXPECT_LE(std::abs(delta[3 + i]), 3.0 * camera["camera_from_imu_sigma"]["rotation"][i].get<double>()) << i;
+    }
+    const double tau_error_s = ns_to_seconds(*ours.cameras[c].timeshift_cam_imu_ns - *truth.cameras[c].timeshift_cam_imu_ns);
+    EXPECT_LE(std::abs(tau_error_s), 3.0 * camera["time_offset_sigma_s"].get<double>());
+    std::cout << "render -> detect -> calibrate, cam" << c << ": |dp| " << 1e3 * delta.head<3>().norm() << " mm, |dR| "
+              << delta.tail<3>().norm() * 180.0 / std::numbers::pi << " deg, dtau " << 1e3 * tau_error_s
+              << " ms; reprojection RMS " << camera["reprojection_rms_px"].get<double>() << " px over "
+              << camera["corners"].get<int>() << " corners\n";
+  }
+}
+
+TEST_F(SimulateRender, AnExistingImageFolderIsRefusedBeforeAnythingIsWritten) {
+  const fs::path out = dir_ / "rec";
+  fs::create_directories(out / "mav0");
+  const test::ToolRun r = run(std::string(kRecording) + " --out-dir " + quoted(out));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("exists already"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "corners.csv"));
+  EXPECT_TRUE(fs::is_empty(out / "mav0"));
+}
+
+TEST_F(SimulateRender, ACheckerboardCannotBeRendered) {
+  const fs::path board = dir_ / "checkerboard.yaml";
+  std::ofstream(board) << "target_type: 'checkerboard'\ntargetCols: 6\ntargetRows: 7\nrowSpacingMeters: 0.06\n"
+                          "colSpacingMeters: 0.06\n";
+  const test::ToolRun r = run(std::string(kRecording) + " --target " + quoted(board) + " --out-dir " +
+                              quoted(dir_ / "rec"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("AprilGrids only"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace liespline

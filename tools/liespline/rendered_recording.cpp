@@ -1,0 +1,151 @@
+#include "rendered_recording.hpp"
+
+#include <atomic>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include "liespline/io/euroc.hpp"
+#include "liespline/io/io_errors.hpp"
+#include "liespline/spline/pose_kinematics.hpp"
+#include "liespline/vision/aprilgrid_renderer.hpp"
+#include "liespline/vision/png_codec.hpp"
+
+namespace liespline::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void make_directories(const fs::path& path) {
+  std::error_code error;
+  fs::create_directories(path, error);
+  if (error) throw io::FileError("cannot create directory '" + path.string() + "': " + error.message());
+}
+
+void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) throw io::FileError("cannot write '" + path.string() + "'");
+}
+
+/// One image to render: camera c at the IMU time of an exposure.
+struct Exposure {
+  int camera;
+  TimeNs t_imu_ns;
+  TimeNs stamp_ns;  ///< the camera's clock: t_imu − τ_c
+};
+
+}  // namespace
+
+void check_rendered_folder(const fs::path& directory) {
+  std::error_code error;
+  if (fs::exists(directory / "mav0", error)) {
+    throw io::FileError("--render: '" + (directory / "mav0").string() +
+                        "' exists already; remove it or choose another --out-dir (the images of two recordings "
+                        "must not mix)");
+  }
+}
+
+StagedImageFolder::StagedImageFolder(StagedImageFolder&& other) noexcept
+    : staging_(std::move(other.staging_)), target_(std::move(other.target_)), images_(other.images_),
+      pending_(other.pending_) {
+  other.pending_ = false;
+}
+
+StagedImageFolder::~StagedImageFolder() {
+  std::error_code ignored;
+  if (pending_) fs::remove_all(staging_, ignored);
+}
+
+void StagedImageFolder::commit() {
+  std::error_code error;
+  fs::rename(staging_, target_, error);
+  if (error) {
+    throw io::FileError("cannot rename '" + staging_.string() + "' to '" + target_.string() + "': " + error.message());
+  }
+  pending_ = false;
+}
+
+StagedImageFolder render_recording_images(const CalibrationRecording& recording, const fs::path& directory,
+                                          const RenderSettings& settings,
+                                          const std::function<void(std::size_t, std::size_t)>& progress) {
+  const auto& simulated = recording.simulated;
+  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
+    if (simulated.cameras[c].line_delay_s != 0.0) {
+      throw InvalidArgument("--render: camera " + std::to_string(c) +
+                            " has a rolling shutter (line delay); the renderer draws global-shutter images only");
+    }
+  }
+  check_rendered_folder(directory);
+  std::vector<Exposure> exposures;
+  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
+    for (const TimeNs t : simulated.exposure_times_ns) {
+      exposures.push_back({int(c), t, t - simulated.cameras[c].time_offset_ns});
+    }
+  }
+  make_directories(directory);
+  const fs::path staging_path = directory / (".mav0.partial-" + std::to_string(::getpid()));
+  std::error_code ignored;
+  fs::remove_all(staging_path, ignored);
+  StagedImageFolder staging(staging_path, directory / "mav0", exposures.size());
+
+  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
+    const fs::path camera_dir = staging_path / ("cam" + std::to_string(c));
+    make_directories(camera_dir / "data");
+    std::ofstream index(camera_dir / "data.csv");
+    index << "#timestamp [ns],filename\n";
+    for (const Exposure& e : exposures) {
+      if (e.camera == int(c)) index << e.stamp_ns << "," << e.stamp_ns << ".png\n";
+    }
+    index.close();
+    if (!index) throw io::FileError("cannot write '" + (camera_dir / "data.csv").string() + "'");
+  }
+  make_directories(staging_path / "imu0");
+  io::write_euroc_imu(staging_path / "imu0" / "data.csv", simulated.imu.measurements);
+
+  // Images in parallel, each written by the thread that drew it; the first failure stops the rest.
+  std::atomic<std::size_t> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex mutex;
+  const auto work = [&] {
+    for (std::size_t k = next++; k < exposures.size(); k = next++) {
+      try {
+        const Exposure& e = exposures[k];
+        const simulation::SimulatedCamera& camera = simulated.cameras[std::size_t(e.camera)];
+        const PoseKinematics<double> pose = pose_kinematics<kValue>(simulated.trajectory, e.t_imu_ns);
+        const SE3d T_c_t = camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
+        vision::AprilGridRenderOptions options;
+        options.supersampling = settings.supersampling;
+        options.noise_sigma = settings.noise_sigma;
+        // One noise stream per image, from the recording's seed: the same images for any thread count.
+        options.noise_seed = recording.options.seed * 1'000'003u + k;
+        const vision::GrayImage image = vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t, options);
+        write_bytes(staging_path / ("cam" + std::to_string(e.camera)) / "data" / (std::to_string(e.stamp_ns) + ".png"),
+                    vision::encode_png(image));
+        const std::size_t count = ++done;
+        std::lock_guard<std::mutex> lock(mutex);
+        if (progress && !failure) progress(count, exposures.size());
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = exposures.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < settings.threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+
+  return staging;
+}
+
+}  // namespace liespline::cli

@@ -1,0 +1,64 @@
+#pragma once
+// What `simulate --calibration --render` adds: the recording's images, rendered (vision/
+// aprilgrid_renderer.hpp) at every exposure of every camera along the true motion, as the ASL
+// folder a EuRoC or TUM-VI calibration sequence ships:
+//
+//   mav0/camN/data.csv          #timestamp [ns],filename   (camera N's clock, t_imu − τ_c)
+//   mav0/camN/data/<t>.png      8-bit grayscale, the camchain's resolution
+//   mav0/imu0/data.csv          the IMU measurements (EuRoC CSV, as imu0.csv)
+//
+// The images are global-shutter (a camera with a line delay is refused) and sharp; the corners
+// in them are the exact projections that corners.csv holds before its pixel noise.
+
+#include <algorithm>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <thread>
+#include <utility>
+
+#include "calibration_recording.hpp"
+
+namespace liespline::cli {
+
+struct RenderSettings {
+  double noise_sigma = 2.0;  ///< Gaussian pixel noise [grey levels], >= 0
+  int supersampling = 4;     ///< S × S samples per edge pixel
+  int threads = int(std::max(1u, std::thread::hardware_concurrency()));  ///< images rendered at once, >= 1
+};
+
+/// `directory`/mav0 must not exist yet (io::FileError naming it otherwise), so that a rerun never
+/// mixes two recordings' images.
+void check_rendered_folder(const std::filesystem::path& directory);
+
+/// `directory`/mav0 rendered under a temporary name beside it: commit() renames it into place,
+/// and it is removed if never committed (so that the recording's files and its images are written
+/// all or none: render, write the other files, commit).
+class StagedImageFolder {
+ public:
+  StagedImageFolder(std::filesystem::path staging, std::filesystem::path target, std::size_t images)
+      : staging_(std::move(staging)), target_(std::move(target)), images_(images) {}
+  StagedImageFolder(StagedImageFolder&& other) noexcept;
+  StagedImageFolder(const StagedImageFolder&) = delete;
+  StagedImageFolder& operator=(const StagedImageFolder&) = delete;
+  ~StagedImageFolder();
+
+  std::size_t images() const { return images_; }
+  const std::filesystem::path& target() const { return target_; }
+  /// io::FileError when the rename fails.
+  void commit();
+
+ private:
+  std::filesystem::path staging_, target_;
+  std::size_t images_;
+  bool pending_ = true;
+};
+
+/// Renders the images of every camera into a StagedImageFolder for `directory`/mav0, with
+/// `progress(done, total)` after each image. InvalidArgument for a camera with a rolling shutter
+/// or a checkerboard target; io::FileError when a file cannot be written (nothing is left behind).
+StagedImageFolder render_recording_images(const CalibrationRecording& recording, const std::filesystem::path& directory,
+                                          const RenderSettings& settings,
+                                          const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace liespline::cli
