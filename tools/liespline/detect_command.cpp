@@ -11,15 +11,12 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -39,6 +36,7 @@
 #include "output_file.hpp"
 #include "output_paths.hpp"
 #include "output_set.hpp"
+#include "parallel_jobs.hpp"
 #include "subcommands.hpp"
 
 namespace liespline::cli {
@@ -71,19 +69,16 @@ std::vector<vision::AprilGridDetection> detect_all(const std::vector<vision::Asl
                                                    const std::optional<io::KalibrCamchain>& chain, int threads,
                                                    bool show_progress) {
   std::vector<vision::AprilGridDetection> results(jobs.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex error_mutex;
-  std::size_t error_job = jobs.size();  // the first failing job in listing order (guarded by error_mutex)
-  std::exception_ptr error;
-  std::atomic<std::size_t> stop_after{jobs.size()};  // jobs from here on are skipped
-  std::atomic<int> finished{0};                      // detectors done
-
-  const auto work = [&](vision::AprilGridDetector& detector) {
-    for (std::size_t j = next++; j < jobs.size() && j < stop_after.load(); j = next++) {
-      const vision::AslCamera& camera = cameras[jobs[j].camera];
-      const std::size_t i = jobs[j].image;
-      try {
+  // (jobs is never empty: every camera lists an image)
+  std::vector<vision::AprilGridDetector> detectors;
+  for (int k = 0; k < std::min<int>(threads, static_cast<int>(jobs.size())); ++k) detectors.emplace_back(target);
+  run_parallel_jobs(
+      jobs.size(), threads,
+      [&](std::size_t j, int worker) {
+        const vision::AslCamera& camera = cameras[jobs[j].camera];
+        const std::size_t i = jobs[j].image;
         const vision::GrayImage image = vision::read_gray_image(camera.images[i].path, "listed at " + camera.listed_at(i));
+        vision::AprilGridDetector& detector = detectors[std::size_t(worker)];
         if (chain) {
           const CameraIntrinsics& intrinsics = chain->cameras[jobs[j].camera].intrinsics;
           if (image.width != intrinsics.width || image.height != intrinsics.height) {
@@ -96,47 +91,8 @@ std::vector<vision::AprilGridDetection> detect_all(const std::vector<vision::Asl
         } else {
           results[j] = detector.detect(image);
         }
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (j < error_job) {
-          error_job = j;
-          error = std::current_exception();
-          stop_after = j;
-        }
-      }
-      ++done;
-    }
-    ++finished;
-  };
-
-  // (jobs is never empty: every camera lists an image)
-  const int thread_count = static_cast<int>(std::min<std::size_t>(std::size_t(threads), jobs.size()));
-  std::vector<vision::AprilGridDetector> detectors;
-  for (int k = 0; k < thread_count; ++k) detectors.emplace_back(target);
-  std::vector<std::thread> workers;
-  for (int k = 1; k < thread_count; ++k) workers.emplace_back(work, std::ref(detectors[std::size_t(k)]));
-  // A thread of its own draws the bar while the detectors work.
-  std::thread bar;
-  if (show_progress) {
-    bar = std::thread([&] {
-      const auto start = std::chrono::steady_clock::now();
-      for (bool last = false; !last;) {
-        last = finished.load() == thread_count;
-        const std::size_t n = done.load();
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        constexpr std::size_t kWidth = 30;
-        const std::size_t filled = kWidth * n / jobs.size();
-        std::fprintf(stderr, "\rdetect [%s%s] %zu/%zu images  %.0f frames/s ", std::string(filled, '#').c_str(),
-                     std::string(kWidth - filled, '.').c_str(), n, jobs.size(), elapsed > 0.0 ? double(n) / elapsed : 0.0);
-        if (!last) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      }
-      std::fprintf(stderr, "\n");
-    });
-  }
-  work(detectors[0]);
-  for (std::thread& t : workers) t.join();
-  if (bar.joinable()) bar.join();
-  if (error) std::rethrow_exception(error);
+      },
+      show_progress ? "detect" : nullptr);
   return results;
 }
 

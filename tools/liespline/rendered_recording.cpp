@@ -1,12 +1,8 @@
 #include "rendered_recording.hpp"
 
-#include <atomic>
-#include <exception>
 #include <fstream>
-#include <mutex>
 #include <string>
 #include <system_error>
-#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -16,6 +12,7 @@
 #include "liespline/spline/pose_kinematics.hpp"
 #include "liespline/vision/aprilgrid_renderer.hpp"
 #include "liespline/vision/png_codec.hpp"
+#include "parallel_jobs.hpp"
 
 namespace liespline::cli {
 namespace {
@@ -74,8 +71,7 @@ void StagedImageFolder::commit() {
 }
 
 StagedImageFolder render_recording_images(const CalibrationRecording& recording, const fs::path& directory,
-                                          const RenderSettings& settings,
-                                          const std::function<void(std::size_t, std::size_t)>& progress) {
+                                          const RenderSettings& settings, bool show_progress) {
   const auto& simulated = recording.simulated;
   for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
     if (simulated.cameras[c].line_delay_s != 0.0) {
@@ -110,13 +106,10 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
   make_directories(staging_path / "imu0");
   io::write_euroc_imu(staging_path / "imu0" / "data.csv", simulated.imu.measurements);
 
-  // Images in parallel, each written by the thread that drew it; the first failure stops the rest.
-  std::atomic<std::size_t> next{0}, done{0};
-  std::exception_ptr failure;
-  std::mutex mutex;
-  const auto work = [&] {
-    for (std::size_t k = next++; k < exposures.size(); k = next++) {
-      try {
+  // Images in parallel, each written by the worker that drew it.
+  run_parallel_jobs(
+      exposures.size(), settings.threads,
+      [&](std::size_t k, int) {
         const Exposure& e = exposures[k];
         const simulation::SimulatedCamera& camera = simulated.cameras[std::size_t(e.camera)];
         const PoseKinematics<double> pose = pose_kinematics<kValue>(simulated.trajectory, e.t_imu_ns);
@@ -129,22 +122,8 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
         const vision::GrayImage image = vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t, options);
         write_bytes(staging_path / ("cam" + std::to_string(e.camera)) / "data" / (std::to_string(e.stamp_ns) + ".png"),
                     vision::encode_png(image));
-        const std::size_t count = ++done;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (progress && !failure) progress(count, exposures.size());
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = exposures.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < settings.threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-
+      },
+      show_progress ? "render" : nullptr);
   return staging;
 }
 

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <filesystem>
-#include <functional>
 #include <thread>
 #include <utility>
 
@@ -54,11 +53,10 @@ class StagedImageFolder {
   bool pending_ = true;
 };
 
-/// Renders the images of every camera into a StagedImageFolder for `directory`/mav0, with
-/// `progress(done, total)` after each image. InvalidArgument for a camera with a rolling shutter
+/// Renders the images of every camera into a StagedImageFolder for `directory`/mav0, with a
+/// progress bar on stderr if `show_progress`. InvalidArgument for a camera with a rolling shutter
 /// or a checkerboard target; io::FileError when a file cannot be written (nothing is left behind).
 StagedImageFolder render_recording_images(const CalibrationRecording& recording, const std::filesystem::path& directory,
-                                          const RenderSettings& settings,
-                                          const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                          const RenderSettings& settings, bool show_progress);
 
 }  // namespace liespline::cli

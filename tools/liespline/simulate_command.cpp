@@ -2,7 +2,6 @@
 // built-in motion), written in dataset formats, seeded and reproducible; with --calibration a
 // camera–IMU calibration recording (calibration_recording.hpp) instead.
 
-#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -84,13 +83,9 @@ void run_simulate_calibration(const SimulateOptions& options) {
   // The images first, staged: the recording's files and its images are written all or none.
   std::optional<StagedImageFolder> images;
   if (options.render) {
-    // A progress line on a terminal, rewritten in place: thousands of images take a while.
-    const bool show = !options.quiet && ::isatty(STDERR_FILENO) == 1;
+    // A progress bar on a terminal: thousands of images take a while.
     images.emplace(render_recording_images(recording, options.out_dir, options.render_settings,
-                                           [show](std::size_t done, std::size_t total) {
-                                             if (show) std::fprintf(stderr, "\rrendering images %zu / %zu", done, total);
-                                             if (show && done == total) std::fprintf(stderr, "\n");
-                                           }));
+                                           !options.quiet && ::isatty(STDERR_FILENO) == 1));
   }
   const CalibrationRecordingFiles files = write_calibration_recording(recording, options.out_dir);
   if (images) images->commit();
