@@ -410,9 +410,7 @@ void run_calibrate(CalibrateCommandOptions o) {
   if (o.report_json_path) outputs.add(*o.report_json_path) << report.dump(2) << "\n";
   if (o.plot_dir) {
     const std::filesystem::path dir(*o.plot_dir);
-    std::error_code error;
-    std::filesystem::create_directories(dir, error);
-    if (error) throw io::FileError("--plot: cannot create directory '" + dir.string() + "': " + error.message());
+    create_output_directory(dir, "--plot: ");
     OutputSet tables;
     write_corner_table(tables.add(dir / "calibration_corners.csv"), result);
     json plot = report;

@@ -153,9 +153,7 @@ std::vector<OutputPath> calibration_recording_output_paths(const std::string& op
 CalibrationRecordingFiles write_calibration_recording(const CalibrationRecording& recording,
                                                       const std::filesystem::path& directory) {
   const CalibrationRecordingFiles files = calibration_recording_files(directory, recording.options.target.type());
-  std::error_code error;
-  std::filesystem::create_directories(directory, error);
-  if (error) throw io::FileError("cannot create directory '" + directory.string() + "': " + error.message());
+  create_output_directory(directory);
   const auto& simulated = recording.simulated;
   OutputSet outputs;  // all of the files or none
   io::write_corner_observations(outputs.add(files.corners), simulated.frames);

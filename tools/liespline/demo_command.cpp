@@ -127,9 +127,7 @@ void write_table(std::ostream& out, const std::string& header, const std::vector
 
 void write_plot_data(const std::filesystem::path& dir, const Scenario& scenario, const FittedSpline& fitted,
                      const FittedSpline& truth, const FitReport& report, const PoseNoise& pose_noise) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error) throw io::FileError("cannot create directory '" + dir.string() + "': " + error.message());
+  create_output_directory(dir);
   OutputSet tables;
   const TimeNs t0 = truth.t_min_ns();
   const auto since = [&](TimeNs t) { return ns_to_seconds(t - t0); };

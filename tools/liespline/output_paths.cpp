@@ -77,4 +77,10 @@ void check_output_paths(const std::vector<OutputPath>& outputs) {
   }
 }
 
+void create_output_directory(const std::filesystem::path& directory, const std::string& what) {
+  std::error_code error;
+  std::filesystem::create_directories(directory, error);
+  if (error) throw io::FileError(what + "cannot create directory '" + directory.string() + "': " + error.message());
+}
+
 }  // namespace liespline::cli

@@ -26,4 +26,8 @@ struct OutputPath {
 /// process may not create files in, or two options naming the same file.
 void check_output_paths(const std::vector<OutputPath>& outputs);
 
+/// Creates `directory` and its missing parents; io::FileError "<what>cannot create directory '...':
+/// <reason>" if that fails (`what` names the option, e.g. "--plot: ", or is empty).
+void create_output_directory(const std::filesystem::path& directory, const std::string& what = {});
+
 }  // namespace liespline::cli

@@ -12,18 +12,13 @@
 #include "liespline/spline/pose_kinematics.hpp"
 #include "liespline/vision/aprilgrid_renderer.hpp"
 #include "liespline/vision/png_codec.hpp"
+#include "output_paths.hpp"
 #include "parallel_jobs.hpp"
 
 namespace liespline::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-void make_directories(const fs::path& path) {
-  std::error_code error;
-  fs::create_directories(path, error);
-  if (error) throw io::FileError("cannot create directory '" + path.string() + "': " + error.message());
-}
 
 void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(path, std::ios::binary);
@@ -86,7 +81,7 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
       exposures.push_back({int(c), t, t - simulated.cameras[c].time_offset_ns});
     }
   }
-  make_directories(directory);
+  create_output_directory(directory);
   const fs::path staging_path = directory / (".mav0.partial-" + std::to_string(::getpid()));
   std::error_code ignored;
   fs::remove_all(staging_path, ignored);
@@ -94,7 +89,7 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
 
   for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
     const fs::path camera_dir = staging_path / ("cam" + std::to_string(c));
-    make_directories(camera_dir / "data");
+    create_output_directory(camera_dir / "data");
     std::ofstream index(camera_dir / "data.csv");
     index << "#timestamp [ns],filename\n";
     for (const Exposure& e : exposures) {
@@ -103,7 +98,7 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
     index.close();
     if (!index) throw io::FileError("cannot write '" + (camera_dir / "data.csv").string() + "'");
   }
-  make_directories(staging_path / "imu0");
+  create_output_directory(staging_path / "imu0");
   io::write_euroc_imu(staging_path / "imu0" / "data.csv", simulated.imu.measurements);
 
   // Images in parallel, each written by the worker that drew it.

@@ -96,9 +96,7 @@ std::vector<OutputPath> scenario_output_paths(const std::string& option, const s
 ScenarioFiles write_scenario(const Scenario& scenario, const std::filesystem::path& directory) {
   const ScenarioFiles files = scenario_files(directory);
   for (const auto& dir : {directory, files.imu.parent_path(), files.ground_truth.parent_path()}) {
-    std::error_code error;
-    std::filesystem::create_directories(dir, error);
-    if (error) throw io::FileError("cannot create directory '" + dir.string() + "': " + error.message());
+    create_output_directory(dir);
   }
   OutputSet outputs;  // all five files or none
   io::write_euroc_imu(outputs.add(files.imu), scenario.imu.measurements);
