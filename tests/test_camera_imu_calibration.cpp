@@ -213,10 +213,25 @@ TEST(CameraImuCalibration, EstimatedIntrinsicsRecoverTheTruthFromPerturbedValues
       if (!kShort) EXPECT_GT(std::abs(input.cameras[c].intrinsics.parameters[i] - truth[c].intrinsics.parameters[i]), 3.0 * sigma)
           << "camera " << c << " parameter " << i;
     }
-    std::cout << "\n";
+    ASSERT_TRUE(camera.intrinsics_pixel_uncertainty.has_value()) << "camera " << c;
+    std::cout << "\n  largest pixel sigma of the intrinsics " << camera.intrinsics_pixel_uncertainty->max_sigma_px
+              << " px at (" << camera.intrinsics_pixel_uncertainty->at_pixel.transpose() << ")\n";
     EXPECT_NEAR(camera.reprojection_rms_px, 0.5, 0.05) << "camera " << c;
   }
-  for (const FitWarning& w : result.warnings) ADD_FAILURE() << "unexpected warning: " << w.message;
+  // The 10 s recording determines the intrinsics (0.52-0.55 px at worst over the image); the
+  // short one does not (2.9-3.8 px), which each camera's warning must say.
+  std::size_t undetermined = 0;
+  for (const FitWarning& w : result.warnings) {
+    if (kShort && w.message.find("the recording does not determine the intrinsics") != std::string::npos) {
+      ++undetermined;
+      continue;
+    }
+    ADD_FAILURE() << "unexpected warning: " << w.message;
+  }
+  EXPECT_EQ(undetermined, kShort ? truth.size() : 0u);
+  for (const CalibratedCamera& camera : result.cameras) {
+    EXPECT_EQ(camera.intrinsics_pixel_uncertainty->max_sigma_px > kIntrinsicsPixelSigmaLimitPx, kShort);
+  }
 }
 
 TEST(CameraImuCalibration, FinalCostIsAtMostThatOfASolveStartedAtTheTruth) {

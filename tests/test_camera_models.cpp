@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "liespline/camera/camera_models.hpp"
+#include "liespline/camera/projection_uncertainty.hpp"
 
 namespace liespline {
 namespace {
@@ -468,6 +469,72 @@ TEST(CameraModelIntrinsics, DispatchesAndRejectsWrongParameters) {
   CameraIntrinsics no_size = camera;
   no_size.height = 0;
   EXPECT_THROW(no_size.check(), InvalidArgument);
+}
+
+// ---------------------------------------------------------------- projection_uncertainty
+
+// The pixel σ of an intrinsics covariance: the largest √λ_max(J Σ Jᵀ) over the 9 × 9 lattice,
+// recomputed here with J from central differences, for a random covariance (fixed seed); and the
+// lattice's first and last pixel centres.
+TYPED_TEST(CameraModelTest, ProjectionUncertaintyIsTheLargestPixelSigmaOverTheLattice) {
+  using Model = TypeParam;
+  const auto q = this->parameters();
+  CameraIntrinsics camera{camera_model_kind(Model::kCameraModel, Model::kDistortionModel),
+                          std::vector<double>(q.data(), q.data() + q.size()), 0, 0};
+  // An image centred on the principal point.
+  camera.width = int(std::lround(2.0 * q(Model::kProjectionParameterCount + 2) + 1.0));
+  camera.height = int(std::lround(2.0 * q(Model::kProjectionParameterCount + 3) + 1.0));
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd A(q.size(), q.size());
+  for (Eigen::Index i = 0; i < A.size(); ++i) A(i) = 1e-3 * normal(rng);
+  const Eigen::MatrixXd Sigma = A * A.transpose();
+  const auto uncertainty = projection_uncertainty(camera, Sigma);
+  ASSERT_TRUE(uncertainty.has_value());
+  double largest = -1.0;
+  int inside = 0;
+  for (int i = 0; i < 9; ++i) {
+    for (int j = 0; j < 9; ++j) {
+      const Vector2d pixel((j + 0.5) / 9 * camera.width - 0.5, (i + 0.5) / 9 * camera.height - 0.5);
+      Vector3d bearing;
+      if (!Model::unproject(q, pixel, &bearing)) continue;
+      ++inside;
+      const auto J = central_differences<Model::kParameterCount>(
+          q, [&](const typename Model::template Parameters<double>& p, Vector2d* x) {
+            return Model::project(p, bearing, x);
+          });
+      const Eigen::Matrix2d Sigma_x = J * Sigma * J.transpose();
+      largest = std::max(largest, std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(Sigma_x).eigenvalues()(1)));
+    }
+  }
+  EXPECT_EQ(uncertainty->samples, inside);
+  EXPECT_NEAR(uncertainty->max_sigma_px, largest, 1e-6 * largest);
+}
+
+// Pinhole, σ on fu alone: u = fu·x/z + pu moves by σ_fu·|u − pu|/fu, largest at the lattice's
+// outermost column; σ on pu alone moves every pixel by σ_pu.
+TEST(ProjectionUncertainty, PinholeFocalLengthAndPrincipalPoint) {
+  const CameraIntrinsics camera{CameraModelKind::kPinhole, {400.0, 410.0, 320.0, 240.0}, 640, 480};
+  Eigen::MatrixXd Sigma = Eigen::MatrixXd::Zero(4, 4);
+  Sigma(0, 0) = 2.0 * 2.0;
+  const auto focal = projection_uncertainty(camera, Sigma);
+  ASSERT_TRUE(focal.has_value());
+  const double u_edge = 0.5 / 9 * 640 - 0.5;  // the first column, as far from pu as the last
+  EXPECT_NEAR(focal->max_sigma_px, 2.0 * std::abs(u_edge - 320.0) / 400.0, 1e-12);
+  EXPECT_NEAR(std::abs(focal->at_pixel.x() - 320.0), std::abs(u_edge - 320.0), 1e-9);
+  EXPECT_EQ(focal->samples, 81);
+  Sigma.setZero();
+  Sigma(2, 2) = 0.3 * 0.3;
+  EXPECT_NEAR(projection_uncertainty(camera, Sigma)->max_sigma_px, 0.3, 1e-12);
+}
+
+TEST(ProjectionUncertainty, RejectsAWrongCovarianceAndGrid) {
+  const CameraIntrinsics camera{CameraModelKind::kPinhole, {400.0, 410.0, 320.0, 240.0}, 640, 480};
+  EXPECT_THROW(projection_uncertainty(camera, Eigen::MatrixXd::Zero(5, 5)), InvalidArgument);
+  Eigen::MatrixXd nan = Eigen::MatrixXd::Zero(4, 4);
+  nan(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(projection_uncertainty(camera, nan), InvalidArgument);
+  EXPECT_THROW(projection_uncertainty(camera, Eigen::MatrixXd::Zero(4, 4), 1), InvalidArgument);
 }
 
 }  // namespace

@@ -406,10 +406,19 @@ TEST_F(CliCalibrate, EstimatedIntrinsicsAreWrittenWithTheirSigma) {
       EXPECT_DOUBLE_EQ(intrinsics["parameters"][i].get<double>(), estimate[i]) << "camera " << c << " parameter " << i;
       // Not on the short recording (3.5 s at 10 Hz, every fourth corner): there the estimate slides
       // along the xi-focal-length ridge (cam0: xi -0.2 -> 0.41, fu 191 -> 336 +- 52 px, alpha 5.3
-      // sigma off) without a warning. A known defect, open in issue 13 (a warning for intrinsics the
-      // recording does not determine); the 6 s recording at 20 Hz with every corner is within 3σ.
+      // sigma off), which the warnings below must then say; the 6 s recording at 20 Hz with every
+      // corner is within 3σ, without them.
       if (kCornerStride == 1) EXPECT_LE(std::abs(estimate[i] - truth_i), 3.0 * sigma) << "camera " << c << " parameter " << i;
     }
+    // The intrinsics in pixels: 0.60-0.66 px at worst on the 6 s recording, 2.0-2.2 px on the short one.
+    const nlohmann::json& pixel = intrinsics["pixel_sigma"];
+    ASSERT_TRUE(pixel.is_object()) << intrinsics.dump();
+    const bool undetermined = pixel["max_px"].get<double>() > kIntrinsicsPixelSigmaLimitPx;
+    EXPECT_EQ(undetermined, kCornerStride > 1) << pixel.dump();
+    const std::string warning = "liespline calibrate: warning: camera " + std::to_string(c) +
+                                ": the recording does not determine the intrinsics";
+    EXPECT_EQ(r.err.find(warning) != std::string::npos, undetermined) << r.err;
+    EXPECT_NE(r.out.find("intrinsics in pixels: a camera-frame direction lands within "), std::string::npos) << r.out;
   }
 }
 

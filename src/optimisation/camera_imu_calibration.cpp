@@ -26,6 +26,7 @@
 #include "liespline/calibration/camera_imu_rotation.hpp"
 #include "liespline/calibration/planar_pose.hpp"
 #include "liespline/calibration/time_offset_correlation.hpp"
+#include "liespline/camera/projection_uncertainty.hpp"
 #include "liespline/optimisation/initialisation.hpp"
 
 namespace liespline {
@@ -320,6 +321,16 @@ std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& r
                                     " ms is at its bound (max_time_offset_s " + fixed(options.max_time_offset_s, 3) +
                                     " s): the true offset may be larger; raise the bound"});
     }
+    if (const auto& pixel = camera.intrinsics_pixel_uncertainty; pixel && pixel->max_sigma_px > kIntrinsicsPixelSigmaLimitPx) {
+      warnings.push_back({name, name + ": the recording does not determine the intrinsics: with their posterior "
+                                    "covariance a direction in the camera frame lands within " +
+                                    fixed(pixel->max_sigma_px, 2) + " px (1 sigma) near pixel (" +
+                                    fixed(pixel->at_pixel.x(), 0) + ", " + fixed(pixel->at_pixel.y(), 0) +
+                                    "), more than " + fixed(kIntrinsicsPixelSigmaLimitPx, 1) +
+                                    " px; show the target at varied distances and angles over the whole image, or "
+                                    "hold the intrinsics fixed at a camera calibration's; the estimate, T_c_i and the "
+                                    "time offset may be off by more than their sigma"});
+    }
     if (options.compute_covariance && (!camera.camera_from_imu_sigma || !camera.time_offset_sigma_s ||
                                        (options.estimate_intrinsics && !camera.intrinsics_sigma))) {
       warnings.push_back({name, name + ": no posterior sigma: the problem is rank deficient at the solution, some "
@@ -330,9 +341,10 @@ std::vector<FitWarning> calibration_warnings(const CameraImuCalibrationResult& r
   return warnings;
 }
 
-void set_intrinsics_sigma(const Eigen::VectorXd& variances, CalibratedCamera& camera) {
-  const Eigen::VectorXd sigma = variances.cwiseMax(0.0).cwiseSqrt();
+void set_intrinsics_covariance(const Eigen::MatrixXd& covariance, CalibratedCamera& camera) {
+  const Eigen::VectorXd sigma = covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   camera.intrinsics_sigma = std::vector<double>(sigma.data(), sigma.data() + sigma.size());
+  camera.intrinsics_covariance = covariance;
 }
 
 /// Σ of T_c_i, τ_c and estimated intrinsics per camera from ceres::Covariance (a sparse QR of the
@@ -368,7 +380,7 @@ void ceres_covariance_sigmas(ceres::Problem& problem, CalibrationUnknowns& x, st
     if (!problem.IsParameterBlockConstant(x.intrinsics[c].data()) &&
         covariance.GetCovarianceBlock(x.intrinsics[c].data(), x.intrinsics[c].data(), C_intrinsics.data()) &&
         C_intrinsics.allFinite()) {
-      set_intrinsics_sigma(C_intrinsics.diagonal(), cameras[c]);
+      set_intrinsics_covariance(C_intrinsics, cameras[c]);
     }
   }
 }
@@ -432,7 +444,8 @@ void marginal_information_sigmas(ceres::Problem& problem, CalibrationUnknowns& x
     if (extrinsics[c] >= 0) cameras[c].camera_from_imu_sigma = Sigma.diagonal().segment<6>(e).cwiseSqrt();
     if (time_offset[c] >= 0) cameras[c].time_offset_sigma_s = std::sqrt(Sigma(tau, tau));
     if (intrinsics[c] >= 0) {
-      set_intrinsics_sigma(Sigma.diagonal().segment(intrinsics[c] - marginalised, x.intrinsics[c].size()), cameras[c]);
+      const Eigen::Index first = intrinsics[c] - marginalised, n = Eigen::Index(x.intrinsics[c].size());
+      set_intrinsics_covariance(Sigma.block(first, first, n, n), cameras[c]);
     }
   }
 }
@@ -490,6 +503,10 @@ void finish_calibration(const CameraImuCalibrationInput& input, const CameraImuC
     result.cameras[c].intrinsics = input.cameras[c].intrinsics;
     const Eigen::VectorXd& estimate = x.intrinsics[c];
     result.cameras[c].intrinsics.parameters.assign(estimate.data(), estimate.data() + estimate.size());
+    if (result.cameras[c].intrinsics_covariance) {
+      result.cameras[c].intrinsics_pixel_uncertainty =
+          projection_uncertainty(result.cameras[c].intrinsics, *result.cameras[c].intrinsics_covariance);
+    }
   }
   result.gyroscope_bias = x.gyroscope_bias.result(result.gyroscope_bias_spline);
   result.accelerometer_bias = x.accelerometer_bias.result(result.accelerometer_bias_spline);

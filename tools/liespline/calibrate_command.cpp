@@ -105,7 +105,12 @@ json intrinsics_json(const CalibratedCamera& c) {
           {"distortion_model", std::string(distortion_model_name(k.kind))},
           {"parameter_names", names},
           {"parameters", k.parameters},
-          {"sigma", c.intrinsics_sigma ? json(*c.intrinsics_sigma) : json(nullptr)}};
+          {"sigma", c.intrinsics_sigma ? json(*c.intrinsics_sigma) : json(nullptr)},
+          {"pixel_sigma", c.intrinsics_pixel_uncertainty
+                              ? json{{"max_px", c.intrinsics_pixel_uncertainty->max_sigma_px},
+                                     {"at_pixel", json::array({c.intrinsics_pixel_uncertainty->at_pixel.x(),
+                                                               c.intrinsics_pixel_uncertainty->at_pixel.y()})}}
+                              : json(nullptr)}};
 }
 
 json residual_rms_json(const SensorResidualRms& s) {
@@ -252,6 +257,11 @@ std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibra
         if (cam.intrinsics_sigma) out << " +- " << io::format_shortest((*cam.intrinsics_sigma)[i]);
       }
       out << (cam.intrinsics_sigma ? " (1 sigma)\n" : " (sigma not available)\n");
+      if (const auto& pixel = cam.intrinsics_pixel_uncertainty) {
+        out << "  intrinsics in pixels: a camera-frame direction lands within " << fixed(pixel->max_sigma_px, 3)
+            << " px (1 sigma) at worst, near (" << fixed(pixel->at_pixel.x(), 0) << ", " << fixed(pixel->at_pixel.y(), 0)
+            << ")\n";
+      }
     }
     out
         << "  start: rotation " << angle_axis_text(cam.initial_camera_from_imu.rotation().log())

@@ -45,6 +45,7 @@
 
 #include "liespline/calibration/calibration_target.hpp"
 #include "liespline/camera/camera_models.hpp"
+#include "liespline/camera/projection_uncertainty.hpp"
 #include "liespline/core/time.hpp"
 #include "liespline/groups/se3.hpp"
 #include "liespline/io/corner_observations.hpp"
@@ -129,6 +130,17 @@ struct CameraImuCalibrationOptions {
 /// constant) drives it towards 1.
 inline constexpr double kSystematicImuCorrelation = 0.25;
 
+/// With estimate_intrinsics: the largest pixel σ of the intrinsics' posterior over the image
+/// (CalibratedCamera::intrinsics_pixel_uncertainty) beyond which the result warns that the
+/// recording does not determine them. A parameter's own σ cannot say it: ξ and the focal lengths
+/// trade off, so ±27 % on fu can be 2 px in the image, and what matters is the image. Measured
+/// with the default 1 px corner σ on simulated TUM-VI-like stereo recordings (0.5 px corners):
+/// 0.52–0.55 px for 10 s at 20 Hz and 0.60–0.66 px for 6 s (estimates within 3σ), against
+/// 2.0–3.8 px for 3.5 s at 10 Hz with every fourth corner, where the estimate slides along the
+/// ξ–focal-length ridge (fu 191 → 336 ± 52 px) and α ends 5.3σ off: the linearised σ no longer
+/// describe the error there, which is why a limit near the corner σ is a warning.
+inline constexpr double kIntrinsicsPixelSigmaLimitPx = 1.0;
+
 /// A corner error component beyond this many σ after the solve counts as an outlier.
 inline constexpr double kCornerOutlierSigmas = 3.0;
 
@@ -153,6 +165,13 @@ struct CalibratedCamera {
   /// With estimate_intrinsics and the covariance: the posterior σ of each parameter (Kalibr's
   /// order, the units of the parameter); else unset.
   std::optional<std::vector<double>> intrinsics_sigma;
+  /// The posterior covariance of the intrinsics those σ come from (P×P, the same order).
+  std::optional<Eigen::MatrixXd> intrinsics_covariance;
+  /// That covariance in pixels: the largest σ with which a fixed direction in the camera frame
+  /// lands in the image, over a 9×9 lattice of the whole image (projection_uncertainty.hpp).
+  /// Above kIntrinsicsPixelSigmaLimitPx the result warns that the recording does not determine the
+  /// intrinsics. Unset without intrinsics_sigma.
+  std::optional<ProjectionUncertainty> intrinsics_pixel_uncertainty;
   std::size_t frames = 0;               ///< frames of this camera in the input
   std::size_t frames_used = 0;          ///< in the solve
   std::size_t frames_rejected = 0;      ///< refused by the planar pose (not used at all)
