@@ -157,6 +157,16 @@ TEST(CornerObservations, RoundTripIsBitExact) {
     }
   }
   EXPECT_EQ(corner_observation_rows(back).size(), corner_observation_rows(frames).size());
+
+  // Comments go right after the header as "# ..." lines, and the reader skips them.
+  const std::vector<std::string> comments = {"made by a test", "cam0: 4 images"};
+  std::ostringstream commented;
+  write_corner_observations(commented, frames, comments);
+  EXPECT_EQ(commented.str().rfind("timestamp_ns,camera,corner_id,u,v\n# made by a test\n# cam0: 4 images\n", 0), 0u);
+  EXPECT_EQ(corner_observation_rows(corners_from(commented.str())).size(), corner_observation_rows(frames).size());
+  std::ostringstream broken;
+  const std::vector<std::string> two_lines = {"one\ntwo"};
+  EXPECT_THROW(write_corner_observations(broken, frames, two_lines), InvalidArgument);
 }
 
 TEST(CornerObservations, GroupsRowsIntoFramesSortedByTimeAndCamera) {

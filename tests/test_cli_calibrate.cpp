@@ -13,6 +13,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -468,8 +469,9 @@ TEST_F(CliCalibrate, HelpShowsTheLibrarysDefaults) {
   EXPECT_EQ(shown_number(help, "--max-iterations"), defaults.max_iterations);
   EXPECT_NE(help.find("--no-huber"), std::string::npos);
   EXPECT_NE(help.find("t_imu = t_cam + timeshift_cam_imu"), std::string::npos);
-  for (const char* option : {"--target", "--cams", "--imu ", "--imu-data", "--corners", "--out", "--report-json",
-                             "--plot", "--quiet"}) {
+  EXPECT_EQ(shown_number(help, "--detect-threads"), std::max(1, int(std::thread::hardware_concurrency())));
+  for (const char* option : {"--target", "--cams", "--imu ", "--imu-data", "--corners", "--cams-dir", "--redetect",
+                             "--out", "--report-json", "--plot", "--quiet"}) {
     EXPECT_NE(help.find(option), std::string::npos) << option;
   }
 }

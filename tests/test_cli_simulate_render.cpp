@@ -2,8 +2,11 @@
 // imu0/data.csv) with one image per exposure and camera, whose AprilGrid the detector finds where
 // corners.csv says the corners are (--pixel-sigma 0: the exact projections), with no wrong ids;
 // the same images whatever the thread count; an existing mav0 refused before anything is written;
-// and end to end, render → detect → calibrate: the true T_c_i and τ_c within 3σ.
+// end to end, render → detect → calibrate: the true T_c_i and τ_c within 3σ; and calibrate
+// --cams-dir, which detects itself, caches the detections beside --out and reads the cache on a
+// rerun while the images, target and cameras are unchanged.
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <fstream>
@@ -174,6 +177,90 @@ TEST_F(SimulateRender, RenderDetectCalibrateRecoversTheTruth) {
               << " ms; reprojection RMS " << camera["reprojection_rms_px"].get<double>() << " px over "
               << camera["corners"].get<int>() << " corners\n";
   }
+
+  // The same from the folder: calibrate detects as detect does (the cache is detect's file,
+  // comments aside), and the IMU defaults to mav0/imu0/data.csv: the same calibration.
+  const fs::path direct = dir_ / "direct" / "camchain-imucam.yaml";
+  fs::create_directories(direct.parent_path());
+  const std::string from_folder = "calibrate --target " + quoted(rec / "aprilgrid.yaml") + " --cams " +
+                                  quoted(rec / "camchain.yaml") + " --imu " + quoted(rec / "imu.yaml") +
+                                  " --cams-dir " + quoted(rec / "mav0") + " --pixel-sigma 0.1 --out " + quoted(direct);
+  const test::ToolRun first = run(from_folder + " --quiet");
+  ASSERT_EQ(first.status, 0) << first.err;
+  EXPECT_TRUE(first.err.empty()) << first.err;
+  const fs::path cache = dir_ / "direct" / "camchain-imucam.corners.csv";
+  ASSERT_TRUE(fs::exists(cache));
+  const auto rows = [](const fs::path& file) { return io::corner_observation_rows(io::read_corner_observations(file)); };
+  const auto cached_rows = rows(cache), detected_rows = rows(corners);
+  ASSERT_EQ(cached_rows.size(), detected_rows.size());
+  for (std::size_t i = 0; i < cached_rows.size(); ++i) {
+    ASSERT_EQ(cached_rows[i].t_ns, detected_rows[i].t_ns) << i;
+    ASSERT_EQ(cached_rows[i].corner_id, detected_rows[i].corner_id) << i;
+    ASSERT_EQ(cached_rows[i].pixel, detected_rows[i].pixel) << i;
+  }
+  EXPECT_EQ(read_text(direct), read_text(out));
+  const test::ToolRun rerun = run(from_folder);
+  ASSERT_EQ(rerun.status, 0) << rerun.err;
+  EXPECT_NE(rerun.out.find("detections: read from the cache " + cache.string()), std::string::npos) << rerun.out;
+  EXPECT_EQ(read_text(direct), read_text(out));
+}
+
+// The cache on a recording too short to calibrate (the solve refuses it; the cache is written
+// before the solve): a current cache is read instead of the images, which is seen by breaking an
+// image behind its back (same size, same modification time: nothing the fingerprint sees);
+// --redetect, or a changed modification time, detects again and meets the broken image.
+TEST_F(SimulateRender, CalibrateFromTheFolderCachesItsDetections) {
+  const fs::path rec = dir_ / "rec", out = dir_ / "calib" / "chain.yaml", cache = dir_ / "calib" / "chain.corners.csv";
+  ASSERT_EQ(run(std::string(kRecording) + " --out-dir " + quoted(rec)).status, 0);
+  fs::create_directories(out.parent_path());
+  const std::string calibrate = "calibrate --target " + quoted(rec / "aprilgrid.yaml") + " --cams " +
+                                quoted(rec / "camchain.yaml") + " --imu " + quoted(rec / "imu.yaml") + " --cams-dir " +
+                                quoted(rec / "mav0") + " --quiet --out " + quoted(out);
+  const test::ToolRun first = run(calibrate);
+  EXPECT_NE(first.status, 0);  // too few frames for a calibration
+  EXPECT_NE(first.err.find("frames"), std::string::npos) << first.err;
+  ASSERT_TRUE(fs::exists(cache)) << first.err;
+  EXPECT_FALSE(fs::exists(out));
+  const std::string cached = read_text(cache);
+  EXPECT_EQ(cached.rfind("timestamp_ns,camera,corner_id,u,v\n# liespline detection cache v1 ", 0), 0u) << cached;
+  EXPECT_NE(cached.find("# cam1: "), std::string::npos) << cached;
+
+  const std::string listed = index_rows(rec / "mav0" / "cam0" / "data.csv").front();  // "<t>,<file>"
+  const fs::path image = rec / "mav0" / "cam0" / "data" / listed.substr(listed.find(',') + 1);
+  ASSERT_TRUE(fs::exists(image)) << image;
+  const auto size = fs::file_size(image);
+  const auto modified = fs::last_write_time(image);
+  std::ofstream(image, std::ios::binary) << std::string(size, '\0');
+  fs::last_write_time(image, modified);
+  const test::ToolRun from_cache = run(calibrate);
+  EXPECT_NE(from_cache.status, 0);
+  EXPECT_EQ(from_cache.err.find(image.filename().string()), std::string::npos) << from_cache.err;
+  EXPECT_EQ(read_text(cache), cached);
+
+  const test::ToolRun redetect = run(calibrate + " --redetect");
+  EXPECT_NE(redetect.status, 0);
+  EXPECT_NE(redetect.err.find(image.filename().string()), std::string::npos) << redetect.err;
+  fs::last_write_time(image, modified + std::chrono::seconds(1));
+  const test::ToolRun stale = run(calibrate);
+  EXPECT_NE(stale.status, 0);
+  EXPECT_NE(stale.err.find(image.filename().string()), std::string::npos) << stale.err;
+  EXPECT_EQ(read_text(cache), cached);  // a failed detection leaves the old cache as it was
+}
+
+TEST_F(SimulateRender, CalibrateTakesEitherCornersOrAFolder) {
+  const std::string files = "calibrate --target t.yaml --cams c.yaml --imu i.yaml --out o.yaml";
+  const test::ToolRun neither = run(files + " --imu-data imu.csv");
+  EXPECT_NE(neither.status, 0);
+  EXPECT_NE(neither.err.find("--corners or --cams-dir is required"), std::string::npos) << neither.err;
+  const test::ToolRun both = run(files + " --imu-data imu.csv --corners c.csv --cams-dir mav0");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.err.find("excludes"), std::string::npos) << both.err;
+  const test::ToolRun no_imu = run(files + " --corners c.csv");
+  EXPECT_NE(no_imu.status, 0);
+  EXPECT_NE(no_imu.err.find("--imu-data is required with --corners"), std::string::npos) << no_imu.err;
+  const test::ToolRun redetect = run(files + " --imu-data imu.csv --corners c.csv --redetect");
+  EXPECT_NE(redetect.status, 0);
+  EXPECT_NE(redetect.err.find("--cams-dir"), std::string::npos) << redetect.err;
 }
 
 TEST_F(SimulateRender, AnExistingImageFolderIsRefusedBeforeAnythingIsWritten) {

@@ -158,8 +158,15 @@ std::vector<CornerObservation> corner_observation_rows(std::span<const CornerFra
   return rows;
 }
 
-void write_corner_observations(std::ostream& out, std::span<const CornerFrame> frames) {
+void write_corner_observations(std::ostream& out, std::span<const CornerFrame> frames,
+                               std::span<const std::string> comments) {
   std::string text = std::string(kHeader) + "\n";
+  for (const std::string& comment : comments) {
+    if (comment.find_first_of("\r\n") != std::string::npos) {
+      throw InvalidArgument("corner file comment '" + comment + "' holds a line break; a comment is one line");
+    }
+    text += "# " + comment + "\n";
+  }
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const CornerFrame& frame = frames[i];
     const std::string named = "corner frame " + std::to_string(i) + " (camera " + std::to_string(frame.camera) + ", " +
@@ -188,8 +195,9 @@ void write_corner_observations(std::ostream& out, std::span<const CornerFrame> f
   out << text;
 }
 
-void write_corner_observations(const std::filesystem::path& path, std::span<const CornerFrame> frames) {
-  detail::write_text_file(path, [&](std::ostream& out) { write_corner_observations(out, frames); });
+void write_corner_observations(const std::filesystem::path& path, std::span<const CornerFrame> frames,
+                               std::span<const std::string> comments) {
+  detail::write_text_file(path, [&](std::ostream& out) { write_corner_observations(out, frames, comments); });
 }
 
 }  // namespace liespline::io

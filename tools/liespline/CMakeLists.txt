@@ -24,6 +24,7 @@ add_executable(liespline
   measurement_files.cpp
   simulation_scenario.cpp
   calibration_recording.cpp
+  recording_detection.cpp
   rendered_recording.cpp
   plot_script.cpp
   output_file.cpp

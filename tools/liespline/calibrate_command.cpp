@@ -1,8 +1,12 @@
 // `liespline calibrate`: camera–IMU calibration from the files a Kalibr user has (target yaml,
-// camchain.yaml, imu.yaml, the IMU CSV) and detected corners (corners.csv): per camera T_cam_imu
-// and timeshift_cam_imu with their posterior σ, written as Kalibr's camchain-imucam.yaml, with a
-// text report (and optionally JSON and figures).
+// camchain.yaml, imu.yaml, the IMU CSV) and detected corners (corners.csv), or straight from the
+// recording's ASL folder (--cams-dir mav0: the images are detected, and the detections cached
+// beside --out): per camera T_cam_imu and timeshift_cam_imu with their posterior σ, written as
+// Kalibr's camchain-imucam.yaml, with a text report (and optionally JSON and figures).
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +18,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -35,9 +40,11 @@
 #include "output_paths.hpp"
 #include "output_set.hpp"
 #include "progress_lines.hpp"
+#include "recording_detection.hpp"
 #include "plot_script.hpp"
 #include "sample_csv.hpp"
 #include "subcommands.hpp"
+#include "usage_error.hpp"
 #include "vector_option.hpp"
 
 namespace liespline::cli {
@@ -49,6 +56,11 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 struct CalibrateCommandOptions {
   std::string target_path, cams_path, imu_noise_path, imu_data_path, corners_path, out_path;
   std::optional<std::string> report_json_path, plot_dir;
+  /// --cams-dir: the recording's ASL folder; its images are detected (or their cache read) into
+  /// corners_path, the cache beside --out, and imu_data_path defaults to its imu0/data.csv.
+  std::optional<std::string> cams_dir;
+  bool redetect = false;  ///< detect even when the cache is current
+  int detect_threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   MeasurementFileOptions files;  ///< how the IMU CSV is read (--imu-format, --non-finite, --imu-csv-*)
   /// The library's options: every default shown by --help is this struct's.
   CameraImuCalibrationOptions calibration;
@@ -64,6 +76,7 @@ constexpr const char* kPlotFiles[] = {"calibration_corners.csv", "calibration_re
 
 std::vector<OutputPath> output_paths(const CalibrateCommandOptions& o) {
   std::vector<OutputPath> outputs = {{"--out", o.out_path}};
+  if (o.cams_dir) outputs.push_back({"--cams-dir (the detection cache beside --out)", o.corners_path});
   if (o.report_json_path) outputs.push_back({"--report-json", *o.report_json_path});
   if (o.plot_dir) {
     outputs.push_back({"--plot", *o.plot_dir, OutputPath::Kind::kDirectory});
@@ -222,7 +235,9 @@ std::string angle_axis_text(const Eigen::Vector3d& phi) {
 std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibrationResult& r,
                         std::size_t imu_read, const io::ReadReport& imu_report, std::size_t corner_rows) {
   std::ostringstream out;
-  out << "input: corners " << o.corners_path << " (" << corner_rows << " corners), imu " << o.imu_data_path << " ("
+  out << "input: corners " << o.corners_path << " (" << corner_rows << " corners";
+  if (o.cams_dir) out << ", detected in " << *o.cams_dir;
+  out << "), imu " << o.imu_data_path << " ("
       << imu_read << " samples read, " << r.imu_samples << " inside the spline";
   if (!imu_report.skipped_non_finite_lines.empty()) {
     out << ", " << imu_report.skipped_non_finite_lines.size() << " rows with nan/inf skipped";
@@ -349,7 +364,68 @@ std::string cli_option_name(const std::string& option_path) {
   return "the calibration setting " + option_path;  // not settable from the command line
 }
 
+/// The detection cache of --cams-dir: beside --out and named after it
+/// ("calib/camchain-imucam.yaml" -> "calib/camchain-imucam.corners.csv"), a corner file that
+/// --corners also reads.
+std::filesystem::path detection_cache_path(const std::string& out_path) {
+  const std::filesystem::path out(out_path);
+  return out.parent_path() / (out.stem().string() + ".corners.csv");
+}
+
+/// --corners and --imu-data from --cams-dir where it stands for them; a usage error for neither.
+void resolve_input_paths(CalibrateCommandOptions& o) {
+  if (o.cams_dir) {
+    if (o.imu_data_path.empty()) o.imu_data_path = (std::filesystem::path(*o.cams_dir) / "imu0" / "data.csv").string();
+    o.corners_path = detection_cache_path(o.out_path).string();
+    return;
+  }
+  if (o.corners_path.empty()) {
+    throw_usage_error("--corners or --cams-dir is required: the detected corners, or the recording to detect them in");
+  }
+  if (o.imu_data_path.empty()) {
+    throw_usage_error("--imu-data is required with --corners (with --cams-dir it defaults to the folder's imu0/data.csv)");
+  }
+}
+
+/// How the corners of a --cams-dir run were obtained, for the report.
+struct DetectionSource {
+  bool cached = false;
+  std::vector<std::string> summary_lines;
+  std::size_t images = 0;
+  double seconds = 0.0;
+  int threads = 0;
+};
+
+/// The corners of --cams-dir's images: the cache's if it is current (and no --redetect), else
+/// detected and cached. The cache is written at once, before the solve, so that a run that fails
+/// later (a bad option, a motion the calibration refuses) is repeated without detecting again.
+std::vector<io::CornerFrame> recording_corners(const CalibrateCommandOptions& o,
+                                               const calibration::CalibrationTarget& target,
+                                               const io::KalibrCamchain& chain,
+                                               const io::CornerObservationLimits& limits, DetectionSource& source) {
+  const std::filesystem::path mav0(*o.cams_dir), cache(o.corners_path);
+  const std::vector<vision::AslCamera> cameras = read_recording_cameras(mav0, chain);
+  const std::string fingerprint = detection_fingerprint(o.target_path, chain, cameras);
+  if (!o.redetect) {
+    if (std::optional<CachedDetections> cached = read_detection_cache(cache, fingerprint, limits)) {
+      source.cached = true;
+      source.summary_lines = std::move(cached->summary_lines);
+      return std::move(cached->frames);
+    }
+  }
+  const bool show_progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
+  const RecordingDetections detections = detect_recording(cameras, target, chain, o.detect_threads, show_progress);
+  check_target_found(detections, o.target_path, mav0, "no calibration was run", "liespline calibrate");
+  write_detection_cache(cache, fingerprint, detections);
+  source.summary_lines = detections.summary_lines();
+  source.images = detections.images;
+  source.seconds = detections.seconds;
+  source.threads = detections.threads;
+  return detections.frames;
+}
+
 void run_calibrate(CalibrateCommandOptions o) {
+  resolve_input_paths(o);
   check_measurement_file_options(o.files, false);  // --imu-csv-* only with --imu-format csv
   check_output_paths(output_paths(o));             // before the files are read and the solve runs
   CameraImuCalibrationOptions& options = o.calibration;
@@ -373,7 +449,9 @@ void run_calibrate(CalibrateCommandOptions o) {
     limits.image_sizes.push_back({camera.intrinsics.width, camera.intrinsics.height});
   }
   CameraImuCalibrationInput input;
-  input.frames = io::read_corner_observations(std::filesystem::path(o.corners_path), limits);
+  DetectionSource detection;
+  input.frames = o.cams_dir ? recording_corners(o, target, chain, limits, detection)
+                            : io::read_corner_observations(std::filesystem::path(o.corners_path), limits);
   std::size_t corner_rows = 0;
   for (const io::CornerFrame& frame : input.frames) corner_rows += frame.corners.size();
   input.target = target;
@@ -389,8 +467,9 @@ void run_calibrate(CalibrateCommandOptions o) {
     } catch (const InvalidFitOption& e) {
       throw InvalidArgument(e.message(cli_option_name));
     } catch (const InvalidArgument& e) {
-      throw InvalidArgument(std::string(e.what()) + " (--corners " + o.corners_path + ", --imu-data " +
-                            o.imu_data_path + ")");
+      const std::string corners =
+          o.cams_dir ? "--cams-dir " + *o.cams_dir + ", its corners in " + o.corners_path : "--corners " + o.corners_path;
+      throw InvalidArgument(std::string(e.what()) + " (" + corners + ", --imu-data " + o.imu_data_path + ")");
     }
   }();
   // A doubtful calibration is still written (exit 0), but never silently, not even with --quiet.
@@ -412,6 +491,14 @@ void run_calibrate(CalibrateCommandOptions o) {
                      {"corners", o.corners_path},    {"imu_read", imu_read},
                      {"imu_non_finite_skipped", imu_report.skipped_non_finite_lines.size()},
                      {"frames_read", input.frames.size()}, {"corners_read", corner_rows}};
+  if (o.cams_dir) {
+    report["input"]["cams_dir"] = *o.cams_dir;
+    report["input"]["detection"] = {{"cached", detection.cached},
+                                    {"summary", detection.summary_lines},
+                                    {"images", detection.images},
+                                    {"threads", detection.threads},
+                                    {"seconds", detection.seconds}};
+  }
   report["output"] = o.out_path;
   report["options"] = options_json(options);
   report["result"] = result_json(result);
@@ -436,6 +523,15 @@ void run_calibrate(CalibrateCommandOptions o) {
   outputs.commit();
   if (o.quiet) return;
   std::ostringstream text;
+  if (o.cams_dir && detection.cached) {
+    text << "detections: read from the cache " << o.corners_path
+         << " (the target, cameras and images are those it was detected from; --redetect detects again)\n";
+  } else if (o.cams_dir) {
+    text << "detections: " << detection.images << " images in " << fixed(detection.seconds, 3) << " s ("
+         << fixed(detection.seconds > 0.0 ? double(detection.images) / detection.seconds : 0.0, 1) << " frames/s, "
+         << detection.threads << " threads), cached in " << o.corners_path << "\n";
+  }
+  for (const std::string& line : detection.summary_lines) text << "  " << line << "\n";
   text << text_report(o, result, imu_read, imu_report, corner_rows) << "wrote " << o.out_path << "\n";
   if (o.report_json_path) text << "wrote " << *o.report_json_path << "\n";
   if (o.plot_dir) text << "figures: " << *o.plot_dir << "/{reprojection_time,reprojection_image,imu}.png\n";
@@ -465,14 +561,30 @@ void add_calibrate_command(CLI::App& app) {
                   "the IMU noise model, Kalibr imu.yaml (or EuRoC sensor.yaml; its T_BS is not used)")
       ->type_name("imu.yaml")
       ->required();
-  cal->add_option("--imu-data", o->imu_data_path, "the IMU measurements (--imu-format; default EuRoC/ASL imu0 CSV)")
-      ->type_name("imu0.csv")
-      ->required();
-  cal->add_option("--corners", o->corners_path,
-                  "detected target corners: CSV 'timestamp_ns,camera,corner_id,u,v' (camera clock, camchain index, "
-                  "Kalibr corner id, pixel with the top-left pixel centre at (0, 0))")
-      ->type_name("corners.csv")
-      ->required();
+  cal->add_option("--imu-data", o->imu_data_path,
+                  "the IMU measurements (--imu-format; default EuRoC/ASL imu0 CSV); with --cams-dir default "
+                  "its imu0/data.csv")
+      ->type_name("imu0.csv");
+  CLI::Option* corners =
+      cal->add_option("--corners", o->corners_path,
+                      "detected target corners: CSV 'timestamp_ns,camera,corner_id,u,v' (camera clock, camchain "
+                      "index, Kalibr corner id, pixel with the top-left pixel centre at (0, 0)), as `liespline "
+                      "detect` writes them")
+          ->type_name("corners.csv");
+  CLI::Option* cams_dir =
+      cal->add_option("--cams-dir", o->cams_dir,
+                      "instead of --corners: the recording's ASL folder (cam0 .. camN-1 of --cams, each camN/data.csv "
+                      "and camN/data/*.png); its AprilGrid corners are detected as `liespline detect` does and "
+                      "cached beside --out (OUT_STEM.corners.csv), so a rerun on the same images skips the detection")
+          ->type_name("mav0")
+          ->excludes(corners);
+  cal->add_flag("--redetect", o->redetect, "--cams-dir: detect the images even when the cache is current")
+      ->needs(cams_dir);
+  cal->add_option("--detect-threads", o->detect_threads,
+                  "--cams-dir: detection threads, one detector each (default: the hardware's threads)")
+      ->check(integer_in(1, 1024))
+      ->needs(cams_dir)
+      ->capture_default_str();
   add_imu_reader_options(cal, o->files,
                          "rows with nan or inf in the IMU file: error, or skip (left out and counted in the report)");
   cal->add_option("--out", o->out_path,
@@ -538,7 +650,8 @@ void add_calibrate_command(CLI::App& app) {
       "quaternions are x, y, z, w and every transform is given as translation, quaternion and 4x4 matrix;\n"
       "sigma of T_cam_imu is of its tangent (rho [m], phi [rad]) at T_cam_imu * Exp(rho, phi). A progress\n"
       "line per solver iteration goes to stderr when it is a terminal (not with --quiet); warnings go to\n"
-      "stderr always.");
+      "stderr always. With --cams-dir the detection cache is written before the solve (a failed solve is\n"
+      "rerun without detecting); the other files are written after it, all or none.");
   cal->callback([o] { run_calibrate(*o); });
 }
 

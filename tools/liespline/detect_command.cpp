@@ -1,19 +1,10 @@
 // `liespline detect`: the AprilGrid corners of every image of an ASL recording's cameras
-// (mav0/camN/data.csv), written as the corner file `liespline calibrate --corners` reads.
-//
-// The images are detected in parallel, one AprilGridDetector per thread (a detector is not
-// thread-safe, and its decoding table is worth building once per thread, not once per image);
-// each result goes to the image's own slot, so the file is the same for any thread count. An
-// error in an image stops the run at the first failing image in listing order (the images before
-// it are still detected, those after it are skipped), so the message does not depend on the
-// threads either.
+// (mav0/camN/data.csv), written as the corner file `liespline calibrate --corners` reads
+// (recording_detection.hpp: the detection, parallel and deterministic).
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cstddef>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,18 +16,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "liespline/io/corner_observations.hpp"
 #include "liespline/io/io_errors.hpp"
 #include "liespline/io/kalibr_camchain.hpp"
+#include "liespline/io/corner_observations.hpp"
 #include "liespline/io/kalibr_target.hpp"
-#include "liespline/vision/aprilgrid_detector.hpp"
-#include "liespline/vision/asl_images.hpp"
-#include "liespline/vision/image_file.hpp"
 #include "number_checks.hpp"
 #include "output_file.hpp"
 #include "output_paths.hpp"
 #include "output_set.hpp"
-#include "parallel_jobs.hpp"
+#include "recording_detection.hpp"
 #include "subcommands.hpp"
 
 namespace liespline::cli {
@@ -49,123 +37,26 @@ struct DetectCommandOptions {
   bool quiet = false;
 };
 
-/// One image to detect: its camera and its place in that camera's list.
-struct DetectionJob {
-  std::size_t camera = 0;
-  std::size_t image = 0;
-};
-
-/// What is counted per camera for the summary.
-struct CameraTally {
-  int images = 0, accepted = 0, too_few_tags = 0, inconsistent = 0;
-  long long corners = 0, tags_outside_grid = 0, tags_seen_twice = 0;
-};
-
-/// Detects every job's image with `threads` detectors, the results in job order. With a camchain,
-/// camera c's images must have its resolution and its intrinsics serve the homography check.
-std::vector<vision::AprilGridDetection> detect_all(const std::vector<vision::AslCamera>& cameras,
-                                                   const std::vector<DetectionJob>& jobs,
-                                                   const calibration::CalibrationTarget& target,
-                                                   const std::optional<io::KalibrCamchain>& chain, int threads,
-                                                   bool show_progress) {
-  std::vector<vision::AprilGridDetection> results(jobs.size());
-  // (jobs is never empty: every camera lists an image)
-  std::vector<vision::AprilGridDetector> detectors;
-  for (int k = 0; k < std::min<int>(threads, static_cast<int>(jobs.size())); ++k) detectors.emplace_back(target);
-  run_parallel_jobs(
-      jobs.size(), threads,
-      [&](std::size_t j, int worker) {
-        const vision::AslCamera& camera = cameras[jobs[j].camera];
-        const std::size_t i = jobs[j].image;
-        const vision::GrayImage image = vision::read_gray_image(camera.images[i].path, "listed at " + camera.listed_at(i));
-        vision::AprilGridDetector& detector = detectors[std::size_t(worker)];
-        if (chain) {
-          const CameraIntrinsics& intrinsics = chain->cameras[jobs[j].camera].intrinsics;
-          if (image.width != intrinsics.width || image.height != intrinsics.height) {
-            throw io::FormatError("image '" + camera.images[i].path.string() + "' (listed at " + camera.listed_at(i) +
-                                  ") is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                  " pixels; cam" + std::to_string(jobs[j].camera) + "'s resolution in --cams is " +
-                                  std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
-          }
-          results[j] = detector.detect(image, intrinsics);
-        } else {
-          results[j] = detector.detect(image);
-        }
-      },
-      show_progress ? "detect" : nullptr);
-  return results;
-}
-
-std::string summary_line(const std::string& name, const CameraTally& t) {
-  std::ostringstream out;
-  out << name << ": " << t.images << " images, " << t.accepted << " frames accepted, "
-      << t.too_few_tags + t.inconsistent << " rejected (" << t.too_few_tags << " too few tags, " << t.inconsistent
-      << " inconsistent geometry), " << t.corners << " corners; tags ignored: " << t.tags_outside_grid
-      << " outside the grid, " << t.tags_seen_twice << " seen twice\n";
-  return out.str();
-}
-
 void run_detect(const DetectCommandOptions& o) {
   check_output_paths({{"--out", o.out_path}});  // before any image is read
   const calibration::CalibrationTarget target = io::read_kalibr_target(std::filesystem::path(o.target_path));
   std::optional<io::KalibrCamchain> chain;
   if (o.cams_path) chain = io::read_kalibr_camchain(std::filesystem::path(*o.cams_path));
   const std::filesystem::path mav0(o.cams_dir);
-  const std::vector<vision::AslCamera> cameras = vision::read_asl_cameras(
-      chain ? vision::asl_camera_folders(mav0, static_cast<int>(chain->cameras.size())) : vision::asl_camera_folders(mav0));
-
-  std::vector<DetectionJob> jobs;
-  for (std::size_t c = 0; c < cameras.size(); ++c) {
-    for (std::size_t i = 0; i < cameras[c].images.size(); ++i) jobs.push_back({c, i});
-  }
+  const std::vector<vision::AslCamera> cameras = read_recording_cameras(mav0, chain);
   const bool show_progress = !o.quiet && ::isatty(STDERR_FILENO) == 1;
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<vision::AprilGridDetection> results = detect_all(cameras, jobs, target, chain, o.threads, show_progress);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  std::vector<CameraTally> tallies(cameras.size());
-  std::vector<io::CornerFrame> frames;
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const vision::AprilGridDetection& d = results[j];
-    CameraTally& t = tallies[jobs[j].camera];
-    ++t.images;
-    t.tags_outside_grid += d.tags_outside_grid;
-    t.tags_seen_twice += d.tags_seen_twice;
-    switch (d.rejection) {
-      case vision::FrameRejection::kNone:
-        ++t.accepted;
-        t.corners += static_cast<long long>(d.corners.size());
-        frames.push_back(d.corner_frame(cameras[jobs[j].camera].images[jobs[j].image].t_ns, static_cast<int>(jobs[j].camera)));
-        break;
-      case vision::FrameRejection::kTooFewTags: ++t.too_few_tags; break;
-      case vision::FrameRejection::kInconsistentGeometry: ++t.inconsistent; break;
-    }
-  }
-  std::string summary;
-  for (std::size_t c = 0; c < cameras.size(); ++c) summary += summary_line("cam" + std::to_string(c), tallies[c]);
-  if (frames.empty()) {
-    throw io::FormatError("the target " + o.target_path + " matches none of the " + std::to_string(jobs.size()) +
-                          " images in " + o.cams_dir + " (every frame rejected); is it the board that was recorded?\n" +
-                          summary + "nothing written to " + o.out_path);
-  }
-  for (std::size_t c = 0; c < cameras.size(); ++c) {
-    if (tallies[c].accepted == 0) {
-      std::fprintf(stderr, "liespline detect: warning: cam%zu: the target was found in none of its %d images\n", c,
-                   tallies[c].images);
-    }
-  }
-  // The file's order: by (time, camera); the jobs are by camera, then time.
-  std::stable_sort(frames.begin(), frames.end(), [](const io::CornerFrame& a, const io::CornerFrame& b) {
-    return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.camera < b.camera;
-  });
+  const RecordingDetections detections = detect_recording(cameras, target, chain, o.threads, show_progress);
+  check_target_found(detections, o.target_path, mav0, "nothing written to " + o.out_path, "liespline detect");
   OutputSet outputs;
-  io::write_corner_observations(outputs.add(o.out_path), frames);
+  io::write_corner_observations(outputs.add(o.out_path), detections.frames);
   outputs.commit();
   if (o.quiet) return;
   std::ostringstream text;
-  text << summary << "time: " << fixed(seconds, 3) << " s for " << jobs.size() << " images ("
-       << fixed(seconds > 0.0 ? double(jobs.size()) / seconds : 0.0, 1) << " frames/s, "
-       << std::min<std::size_t>(std::size_t(o.threads), jobs.size()) << " threads)\n"
+  for (const std::string& line : detections.summary_lines()) text << line << "\n";
+  const double seconds = detections.seconds;
+  text << "time: " << fixed(seconds, 3) << " s for " << detections.images << " images ("
+       << fixed(seconds > 0.0 ? double(detections.images) / seconds : 0.0, 1) << " frames/s, " << detections.threads
+       << " threads)\n"
        << "wrote " << o.out_path << "\n";
   std::cout << text.str();
   std::cout.flush();

@@ -75,12 +75,16 @@ std::vector<CornerFrame> read_corner_observations(const std::filesystem::path& p
 /// The frames' rows, one frame after the other (frames flattened in order).
 std::vector<CornerObservation> corner_observation_rows(std::span<const CornerFrame> frames);
 
-/// Writes the header and one row per corner, 17 significant digits, so that reading the output
-/// gives the frames back bit for bit. InvalidArgument (naming the frame) for what the reader
-/// would not give back: frames not strictly sorted by (time, camera), a frame without corners, a
-/// negative camera or corner id, a corner id repeated in a frame, a non-finite pixel.
-void write_corner_observations(std::ostream& out, std::span<const CornerFrame> frames);
+/// Writes the header, the `comments` (each as a line "# " + comment, right after the header; no
+/// line breaks inside one: InvalidArgument), and one row per corner, 17 significant digits, so
+/// that reading the output gives the frames back bit for bit. InvalidArgument (naming the frame)
+/// for what the reader would not give back: frames not strictly sorted by (time, camera), a frame
+/// without corners, a negative camera or corner id, a corner id repeated in a frame, a non-finite
+/// pixel.
+void write_corner_observations(std::ostream& out, std::span<const CornerFrame> frames,
+                               std::span<const std::string> comments = {});
 /// The file version, written to a temporary and renamed (FileError on failure).
-void write_corner_observations(const std::filesystem::path& path, std::span<const CornerFrame> frames);
+void write_corner_observations(const std::filesystem::path& path, std::span<const CornerFrame> frames,
+                               std::span<const std::string> comments = {});
 
 }  // namespace liespline::io
