@@ -352,5 +352,191 @@ TEST(AprilGridRendering, FromBehindTheBoardIsBlankAndTheDetectorFindsNothing) {
   EXPECT_EQ(detect_aprilgrid(image, scene.target).tags_found, 0);
 }
 
+// ---- a moving camera: motion blur and rolling shutter; vignetting ----
+
+// The scene's camera moving at a constant twist in its own frame: T_c_t(τ) = Exp(τ·ξ)·T_c_t(0),
+// about 220 px/s of image motion at the corners (0.9 rad/s about a slanted axis, 0.3 m/s).
+PoseAtTime moving_camera(const SE3d& T_c_t) {
+  SE3d::Tangent twist;
+  twist << 0.3, -0.1, 0.05, 0.4, -0.7, 0.35;
+  return [T_c_t, twist](double tau_s) { return SE3d::exp(tau_s * twist) * T_c_t; };
+}
+
+/// The RMS of the detected corners against `reference(id)`, the exact pixel of corner `id`.
+template <class Reference>
+double rms_against(const AprilGridDetection& detection, Reference&& reference) {
+  double sum = 0.0;
+  for (const io::CornerPixel& corner : detection.corners) sum += (corner.pixel - reference(corner.corner_id)).squaredNorm();
+  return std::sqrt(sum / double(std::max<std::size_t>(detection.corners.size(), 1)));
+}
+
+/// Pixels of an edge: neither black, white nor background.
+long grey_pixels(const GrayImage& image) {
+  return std::count_if(image.pixels.begin(), image.pixels.end(),
+                       [](std::uint8_t level) { return level != 0 && level != 255 && level != 128; });
+}
+
+TEST(AprilGridRendering, VignettingScalesEveryLevelByOneMinusStrengthTimesRhoSquared) {
+  Scene scene;
+  // An odd size, so that a pixel sits on the image's centre ((W − 1)/2, (H − 1)/2) = (100, 80).
+  scene.camera.width = 201;
+  scene.camera.height = 161;
+  scene.camera.parameters = {150.0, 150.0, 100.0, 80.0};
+  const GrayImage plain = render_aprilgrid(scene.camera, scene.target, scene.T_c_t);
+  AprilGridRenderOptions options;
+  options.vignetting = 0.4;
+  const GrayImage vignetted = render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options);
+  EXPECT_EQ(vignetted.at(100, 80), plain.at(100, 80));
+  EXPECT_EQ(vignetted.at(0, 0), std::lround(0.6 * plain.at(0, 0)));
+  EXPECT_EQ(vignetted.at(200, 160), std::lround(0.6 * plain.at(200, 160)));
+  int darker = 0;
+  for (int v = 0; v < plain.height; ++v) {
+    for (int u = 0; u < plain.width; ++u) {
+      const double rho_squared = ((u - 100.0) * (u - 100.0) + (v - 80.0) * (v - 80.0)) / (100.0 * 100.0 + 80.0 * 80.0);
+      ASSERT_EQ(vignetted.at(u, v), std::lround(plain.at(u, v) * (1.0 - 0.4 * rho_squared))) << u << ", " << v;
+      darker += vignetted.at(u, v) < plain.at(u, v);
+    }
+  }
+  EXPECT_GT(darker, plain.width * plain.height / 2);
+  // The moving overload applies it the same way.
+  const auto still = [&](double) { return scene.T_c_t; };
+  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still, {.exposure_time_s = 0.01}, options).pixels,
+            vignetted.pixels);
+}
+
+// A camera that does not move draws exactly the sharp image, blurred or rolling.
+TEST(AprilGridRendering, AStillCameraBlursAndRollsToExactlyTheSharpImage) {
+  const Scene scene;
+  const GrayImage sharp = render_aprilgrid(scene.camera, scene.target, scene.T_c_t);
+  const auto still = [&](double) { return scene.T_c_t; };
+  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still, {.exposure_time_s = 0.02, .sub_exposures = 7}).pixels,
+            sharp.pixels);
+  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still, {.line_delay_s = 3e-5}).pixels, sharp.pixels);
+  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still,
+                             {.exposure_time_s = 0.01, .sub_exposures = 3, .line_delay_s = 3e-5})
+                .pixels,
+            sharp.pixels);
+  // e = 0 and δ = 0: the single-pose image at τ = 0, whatever the motion.
+  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, moving_camera(scene.T_c_t), {}).pixels, sharp.pixels);
+}
+
+// Motion blur widens the edges; the detector finds the corners near their mid-exposure projections.
+TEST(AprilGridRendering, MotionBlurWidensTheEdgesAndTheCornersStayAtMidExposure) {
+  const Scene scene;
+  const PoseAtTime pose_at = moving_camera(scene.T_c_t);
+  const GrayImage sharp = render_aprilgrid(scene.camera, scene.target, pose_at(0.0));
+  // 6 ms: about 1.3 px of motion at the corners (measured: 0.66 px between start and mid-exposure).
+  const GrayImage blurred = render_aprilgrid(scene.camera, scene.target, pose_at, {.exposure_time_s = 0.006});
+  const long sharp_grey = grey_pixels(sharp), blurred_grey = grey_pixels(blurred);
+  EXPECT_GT(blurred_grey, 3 * sharp_grey / 2);  // measured 1.73 times
+
+  const AprilGridDetection detection = detect_aprilgrid(blurred, scene.target, scene.camera);
+  ASSERT_TRUE(detection.accepted()) << detection.why_rejected;
+  const auto projection_at = [&](double tau_s) {
+    return [&, tau_s](int id) {
+      Eigen::Vector2d pixel;
+      EXPECT_TRUE(scene.camera.project(pose_at(tau_s) * scene.target.corner_position(id), &pixel));
+      return pixel;
+    };
+  };
+  Accuracy accuracy;
+  accumulate(detection, scene.camera, scene.target, pose_at(0.0), &accuracy);
+  const double rms_start = rms_against(detection, projection_at(-0.003));
+  std::printf("[ vision   ] blur 6 ms: grey pixels %ld -> %ld, corners %d of %d, RMS %.4f px against mid-exposure, "
+              "%.4f px against the exposure's start\n",
+              sharp_grey, blurred_grey, accuracy.detected, accuracy.visible, accuracy.rms(), rms_start);
+  EXPECT_EQ(accuracy.wrong_ids, 0);
+  EXPECT_GE(accuracy.detected, 0.9 * accuracy.visible);
+  EXPECT_LT(accuracy.rms(), 0.15);
+  EXPECT_GT(rms_start, 2.0 * accuracy.rms());
+}
+
+// Row r of a rolling-shutter image is row r of the global-shutter image at row r's time, blurred
+// or not; the detected corners sit at their projections at their own row's time.
+TEST(AprilGridRendering, RollingShutterRowsAreTheGlobalShutterRowsAtTheirTime) {
+  const Scene scene;
+  const PoseAtTime pose_at = moving_camera(scene.T_c_t);
+  const double line_delay_s = 3e-5;  // 15 ms readout: about 3 px of motion from the top row to the bottom
+  const GrayImage rolling = render_aprilgrid(scene.camera, scene.target, pose_at, {.line_delay_s = line_delay_s});
+  const AprilGridExposure blur{.exposure_time_s = 0.004, .sub_exposures = 4};
+  const GrayImage rolling_blurred = render_aprilgrid(scene.camera, scene.target, pose_at,
+                                                     {.exposure_time_s = 0.004, .sub_exposures = 4, .line_delay_s = line_delay_s});
+  const auto row_of = [](const GrayImage& image, int v) {
+    return std::vector<std::uint8_t>(image.pixels.begin() + std::ptrdiff_t(v) * image.width,
+                                     image.pixels.begin() + std::ptrdiff_t(v + 1) * image.width);
+  };
+#ifndef LIESPLINE_SHORT_FITS
+  const std::vector<int> rows = {0, 130, 256, 377, 511};
+#else
+  const std::vector<int> rows = {0, 256, 511};  // sanitizer builds: three rows, each two more images
+#endif
+  for (const int v : rows) {
+    const double row_time_s = v * line_delay_s;
+    const GrayImage global = render_aprilgrid(scene.camera, scene.target, pose_at(row_time_s));
+    EXPECT_EQ(row_of(rolling, v), row_of(global, v)) << "row " << v;
+    const auto shifted = [&](double tau_s) { return pose_at(row_time_s + tau_s); };
+    EXPECT_EQ(row_of(rolling_blurred, v), row_of(render_aprilgrid(scene.camera, scene.target, shifted, blur), v))
+        << "blurred row " << v;
+  }
+
+  const AprilGridDetection detection = detect_aprilgrid(rolling, scene.target, scene.camera);
+  ASSERT_TRUE(detection.accepted()) << detection.why_rejected;
+  // Corner id's pixel at its own row's time: v = project(T_c_t(v·δ)·p).y by fixed-point
+  // iteration (each step shrinks the error by the image motion over the readout, ~1 %).
+  const auto at_own_row = [&](int id) {
+    Eigen::Vector2d pixel(0.0, 0.0);
+    for (int step = 0; step < 20; ++step) {
+      const double row = std::clamp(pixel.y(), 0.0, kSize - 1.0);
+      EXPECT_TRUE(scene.camera.project(pose_at(row * line_delay_s) * scene.target.corner_position(id), &pixel));
+    }
+    return pixel;
+  };
+  const auto at_frame_time = [&](int id) {
+    Eigen::Vector2d pixel;
+    EXPECT_TRUE(scene.camera.project(pose_at(0.0) * scene.target.corner_position(id), &pixel));
+    return pixel;
+  };
+  int wrong_ids = 0;
+  for (const io::CornerPixel& corner : detection.corners) wrong_ids += (corner.pixel - at_own_row(corner.corner_id)).norm() > 1.0;
+  const double rms_own_row = rms_against(detection, at_own_row), rms_frame = rms_against(detection, at_frame_time);
+  std::printf("[ vision   ] rolling shutter 30 us/row: %zu corners, RMS %.4f px at their row's time, %.4f px at the "
+              "frame's\n",
+              detection.corners.size(), rms_own_row, rms_frame);
+  EXPECT_EQ(wrong_ids, 0);
+  EXPECT_GE(detection.corners.size(), 100u);
+  EXPECT_LT(rms_own_row, 0.1);
+  EXPECT_GT(rms_frame, 10.0 * rms_own_row);
+}
+
+TEST(AprilGridRendering, BadExposureAndVignettingNameTheValue) {
+  const Scene scene;
+  const auto still = [&](double) { return scene.T_c_t; };
+  const auto message_for = [&](const AprilGridExposure& exposure, const AprilGridRenderOptions& options = {}) {
+    return message_of<InvalidArgument>([&] { render_aprilgrid(scene.camera, scene.target, still, exposure, options); });
+  };
+  EXPECT_NE(message_for({.exposure_time_s = -0.001}).find("exposure_time_s -0.001 is invalid; it must be finite and >= 0"),
+            std::string::npos);
+  EXPECT_NE(message_for({.exposure_time_s = std::nan("")}).find("exposure_time_s nan"), std::string::npos);
+  EXPECT_NE(message_for({.exposure_time_s = 0.01, .sub_exposures = 0}).find("sub_exposures 0 is invalid; it must be in [1, 256]"),
+            std::string::npos);
+  EXPECT_NE(message_for({.line_delay_s = -1e-5}).find("line_delay_s -1e-05 is invalid; it must be finite and >= 0 [s/row]"),
+            std::string::npos);
+  EXPECT_NE(message_for({.line_delay_s = INFINITY}).find("line_delay_s inf"), std::string::npos);
+  AprilGridRenderOptions options;
+  options.vignetting = 1.5;
+  EXPECT_NE(message_for({}, options).find("vignetting 1.5 is invalid; it must be in [0, 1]"), std::string::npos);
+  options.vignetting = std::nan("");
+  EXPECT_NE(message_of<InvalidArgument>([&] { render_aprilgrid(scene.camera, scene.target, scene.T_c_t, options); })
+                .find("vignetting nan"),
+            std::string::npos);
+  const auto broken = [](double tau_s) {
+    return tau_s > 0.0 ? SE3d(SO3d(), Eigen::Vector3d(NAN, 0.0, 0.0)) : SE3d();
+  };
+  EXPECT_NE(message_of<InvalidArgument>([&] {
+              render_aprilgrid(scene.camera, scene.target, broken, {.line_delay_s = 1e-5});
+            }).find("not finite"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace liespline::vision
