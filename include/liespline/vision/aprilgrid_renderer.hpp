@@ -25,7 +25,8 @@
 // rolling-shutter row r with e = 0 is exactly row r of the single-pose image at T_c_t(r·δ), and a
 // constant pose blurs to exactly the sharp image. Each sub-exposure keeps the fast paths (the
 // box around the board, the uniform pixels by their corners) with its own pose; the cost is N
-// sharp images, and with δ > 0 about twice that per row (a row's corners are cast at its pose).
+// sharp images, and with δ > 0 1.5–2 times that (each row casts its top and bottom corners and
+// projects the board's outline at its pose; measured in docs/detection.md).
 //
 // Vignetting (strength V, applied to every rendered level before the noise): the level is
 // multiplied by f = 1 − V·ρ², ρ the distance of the pixel's centre from the image's centre
