@@ -1,9 +1,12 @@
 // `liespline simulate --calibration --render`: the ASL folder (camN/data.csv, camN/data/<t>.png,
 // imu0/data.csv) with one image per exposure and camera, whose AprilGrid the detector finds where
 // corners.csv says the corners are (--pixel-sigma 0: the exact projections), with no wrong ids;
-// the same images whatever the thread count; an existing mav0 refused before anything is written;
-// and end to end, render → detect → calibrate: the true T_c_i and τ_c within 3σ.
+// the same images whatever the thread count; motion blur, vignetting and a rolling shutter that
+// change the images but not where their corners are found; an exposure too long and an existing
+// mav0 refused before anything is written; and end to end, render → detect → calibrate: the true
+// T_c_i and τ_c within 3σ.
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <fstream>
@@ -50,6 +53,66 @@ std::vector<std::string> index_rows(const fs::path& path) {
   return rows;
 }
 
+/// The images of a rendered recording in `out` by (camera, stamp), checking that every exposure
+/// of both cameras has its data.csv row and its image, stamped on the camera's clock.
+std::map<std::pair<int, TimeNs>, fs::path> recording_images(const fs::path& out, std::size_t exposures) {
+  std::map<std::pair<int, TimeNs>, fs::path> images;
+  for (int c = 0; c < 2; ++c) {
+    const fs::path dir = out / "mav0" / ("cam" + std::to_string(c));
+    const std::vector<std::string> rows = index_rows(dir / "data.csv");
+    EXPECT_EQ(rows.size(), exposures) << "cam" << c;
+    for (const std::string& row : rows) {
+      const std::string stamp = row.substr(0, row.find(','));
+      EXPECT_EQ(row, stamp + "," + stamp + ".png");
+      EXPECT_TRUE(fs::is_regular_file(dir / "data" / (stamp + ".png"))) << row;
+      images[{c, std::stoll(stamp)}] = dir / "data" / (stamp + ".png");
+    }
+  }
+  return images;
+}
+
+/// The detector's corners in a recording's images against its corners.csv (--pixel-sigma 0: the
+/// exact projections, each at its row's time).
+struct DetectedCorners {
+  std::size_t frames = 0, expected = 0, found = 0, wrong = 0;  ///< wrong: beyond 1 px
+  double sum_squares = 0.0;
+  double rms() const { return std::sqrt(sum_squares / double(std::max<std::size_t>(found, 1))); }
+};
+
+DetectedCorners detect_in_images(const fs::path& out, const std::map<std::pair<int, TimeNs>, fs::path>& images) {
+  const io::KalibrCamchain chain = io::read_kalibr_camchain(out / "camchain.yaml");
+  const calibration::CalibrationTarget target = io::read_kalibr_target(out / "aprilgrid.yaml");
+  const std::vector<io::CornerFrame> frames = io::read_corner_observations(out / "corners.csv");
+  DetectedCorners detected;
+  detected.frames = frames.size();
+  for (const io::CornerFrame& frame : frames) {
+    const auto image_path = images.find({frame.camera, frame.t_ns});
+    if (image_path == images.end()) {
+      ADD_FAILURE() << "no image for the frame at " << frame.t_ns << " of cam" << frame.camera;
+      continue;
+    }
+    const vision::GrayImage image = vision::read_gray_image(image_path->second);
+    const CameraIntrinsics& camera = chain.cameras[std::size_t(frame.camera)].intrinsics;
+    EXPECT_EQ(image.width, camera.width);
+    EXPECT_EQ(image.height, camera.height);
+    const vision::AprilGridDetection detection = vision::detect_aprilgrid(image, target, camera);
+    std::map<int, Eigen::Vector2d> exact;
+    for (const io::CornerPixel& c : frame.corners) exact[c.corner_id] = c.pixel;
+    detected.expected += frame.corners.size();
+    for (const io::CornerPixel& c : detection.corners) {
+      const auto truth_pixel = exact.find(c.corner_id);
+      // A corner the simulator left out (outside the image, its frame's view limits) may still be
+      // drawn; only the ones it kept have a reference.
+      if (truth_pixel == exact.end()) continue;
+      const double error = (c.pixel - truth_pixel->second).norm();
+      if (error > 1.0) ++detected.wrong;
+      detected.sum_squares += error * error;
+      ++detected.found;
+    }
+  }
+  return detected;
+}
+
 // Four exposures per second for 1 s: a few images per camera, enough to see every check.
 constexpr const char* kRecording = "simulate --calibration --render --duration 1.2 --camera-rate 4 --pixel-sigma 0 "
                                    "--render-noise 2 --seed 5 --quiet";
@@ -61,60 +124,20 @@ TEST_F(SimulateRender, AnAslFolderWhoseImagesShowTheCornersOfTheRecording) {
   const nlohmann::json truth = nlohmann::json::parse(read_text(out / "truth.json"));
   const std::size_t exposures = truth["exposures"];
   ASSERT_GT(exposures, 2u);
-  const io::KalibrCamchain chain = io::read_kalibr_camchain(out / "camchain.yaml");
-  const calibration::CalibrationTarget target = io::read_kalibr_target(out / "aprilgrid.yaml");
-  ASSERT_EQ(chain.cameras.size(), 2u);
-
-  // Every exposure of every camera has its row and its image, stamped on the camera's clock.
-  std::map<std::pair<int, TimeNs>, fs::path> images;
-  for (int c = 0; c < 2; ++c) {
-    const fs::path dir = out / "mav0" / ("cam" + std::to_string(c));
-    const std::vector<std::string> rows = index_rows(dir / "data.csv");
-    ASSERT_EQ(rows.size(), exposures) << "cam" << c;
-    for (const std::string& row : rows) {
-      const std::string stamp = row.substr(0, row.find(','));
-      EXPECT_EQ(row, stamp + "," + stamp + ".png");
-      EXPECT_TRUE(fs::is_regular_file(dir / "data" / (stamp + ".png"))) << row;
-      images[{c, std::stoll(stamp)}] = dir / "data" / (stamp + ".png");
-    }
-  }
+  ASSERT_EQ(io::read_kalibr_camchain(out / "camchain.yaml").cameras.size(), 2u);
+  const std::map<std::pair<int, TimeNs>, fs::path> images = recording_images(out, exposures);
   EXPECT_EQ(io::read_euroc_imu(out / "mav0" / "imu0" / "data.csv").samples.size(),
             io::read_euroc_imu(out / "imu0.csv").samples.size());
 
   // The detector on the images against corners.csv, which holds the exact projections here.
-  const std::vector<io::CornerFrame> frames = io::read_corner_observations(out / "corners.csv");
-  ASSERT_FALSE(frames.empty());
-  double sum = 0.0;
-  std::size_t found = 0, expected = 0, wrong = 0;
-  for (const io::CornerFrame& frame : frames) {
-    const auto image_path = images.find({frame.camera, frame.t_ns});
-    ASSERT_NE(image_path, images.end()) << "no image for the frame at " << frame.t_ns << " of cam" << frame.camera;
-    const vision::GrayImage image = vision::read_gray_image(image_path->second);
-    const CameraIntrinsics& camera = chain.cameras[std::size_t(frame.camera)].intrinsics;
-    ASSERT_EQ(image.width, camera.width);
-    ASSERT_EQ(image.height, camera.height);
-    const vision::AprilGridDetection detection = vision::detect_aprilgrid(image, target, camera);
-    std::map<int, Eigen::Vector2d> exact;
-    for (const io::CornerPixel& c : frame.corners) exact[c.corner_id] = c.pixel;
-    expected += frame.corners.size();
-    for (const io::CornerPixel& c : detection.corners) {
-      const auto truth_pixel = exact.find(c.corner_id);
-      // A corner the simulator left out (outside the image, its frame's view limits) may still be
-      // drawn; only the ones it kept have a reference.
-      if (truth_pixel == exact.end()) continue;
-      const double error = (c.pixel - truth_pixel->second).norm();
-      if (error > 1.0) ++wrong;
-      sum += error * error;
-      ++found;
-    }
-  }
-  ASSERT_GT(found, 0u);
-  const double rms = std::sqrt(sum / double(found));
-  std::cout << "rendered recording: " << found << " of " << expected << " corners found in " << frames.size()
-            << " frames, RMS " << rms << " px, " << wrong << " beyond 1 px\n";
-  EXPECT_EQ(wrong, 0u);
-  EXPECT_LT(rms, 0.1);
-  EXPECT_GT(double(found), 0.8 * double(expected));
+  const DetectedCorners detected = detect_in_images(out, images);
+  ASSERT_GT(detected.frames, 0u);
+  ASSERT_GT(detected.found, 0u);
+  std::cout << "rendered recording: " << detected.found << " of " << detected.expected << " corners found in "
+            << detected.frames << " frames, RMS " << detected.rms() << " px, " << detected.wrong << " beyond 1 px\n";
+  EXPECT_EQ(detected.wrong, 0u);
+  EXPECT_LT(detected.rms(), 0.1);
+  EXPECT_GT(double(detected.found), 0.8 * double(detected.expected));
 
   // One thread draws the same images (one noise stream per image).
   const fs::path again = dir_ / "again";
@@ -123,6 +146,52 @@ TEST_F(SimulateRender, AnAslFolderWhoseImagesShowTheCornersOfTheRecording) {
     const fs::path other = again / fs::relative(path, out);
     EXPECT_EQ(read_bytes(other), read_bytes(path)) << other;
   }
+}
+
+// Motion blur, vignetting and a rolling shutter: the images differ from the sharp ones, and the
+// detector still finds the corners where corners.csv has them, each at its row's time (the
+// simulator's and the renderer's rolling shutter agree). Two exposures per camera: the rolling
+// shutter casts each row on its own, and the sub-exposures multiply the cost.
+TEST_F(SimulateRender, BlurVignettingAndARollingShutterChangeTheImagesNotTheirCorners) {
+  const std::string recording = "simulate --calibration --render --duration 1.2 --camera-rate 2 --pixel-sigma 0 "
+                                "--render-noise 0 --seed 5 --quiet --out-dir ";
+  const fs::path sharp = dir_ / "sharp", moving = dir_ / "moving";
+  ASSERT_EQ(run(recording + quoted(sharp)).status, 0);
+  const test::ToolRun r = run(recording + quoted(moving) +
+                              " --line-delay 2e-5 --render-exposure 0.004 --render-sub-exposures 2 "
+                              "--render-vignetting 0.3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json truth = nlohmann::json::parse(read_text(moving / "truth.json"));
+  EXPECT_EQ(truth["cameras"][1]["line_delay_s"].get<double>(), 2e-5);
+  const std::map<std::pair<int, TimeNs>, fs::path> images = recording_images(moving, truth["exposures"]);
+  std::size_t compared = 0;
+  for (const auto& [key, path] : images) {
+    const fs::path sharp_image = sharp / fs::relative(path, moving);
+    if (!fs::exists(sharp_image)) continue;  // the readout ends the rolling-shutter recording earlier
+    EXPECT_NE(vision::read_gray_image(path).pixels, vision::read_gray_image(sharp_image).pixels) << path;
+    ++compared;
+  }
+  EXPECT_GT(compared, 0u);
+
+  const DetectedCorners detected = detect_in_images(moving, images);
+  ASSERT_GT(detected.found, 0u);
+  std::cout << "blurred, vignetted, rolling-shutter recording: " << detected.found << " of " << detected.expected
+            << " corners found in " << detected.frames << " frames, RMS " << detected.rms() << " px, "
+            << detected.wrong << " beyond 1 px\n";
+  EXPECT_EQ(detected.wrong, 0u);
+  EXPECT_LT(detected.rms(), 0.2);
+  EXPECT_GT(double(detected.found), 0.7 * double(detected.expected));
+}
+
+TEST_F(SimulateRender, AnExposureLongerThanTheRecordingCoversIsRefused) {
+  const test::ToolRun r = run(std::string(kRecording) + " --render-exposure 0.3 --out-dir " + quoted(dir_ / "rec"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.err.find("--render-exposure: 0.3 s is invalid; it must be in [0, 0.2] s"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "rec" / "corners.csv"));
+  const test::ToolRun vignetting = run(std::string(kRecording) + " --render-vignetting 1.5 --out-dir " +
+                                       quoted(dir_ / "rec"));
+  EXPECT_NE(vignetting.status, 0);
+  EXPECT_NE(vignetting.err.find("--render-vignetting"), std::string::npos) << vignetting.err;
 }
 
 // Sanitizer and Debug builds (LIESPLINE_SHORT_FITS) draw an image in seconds, not milliseconds: a

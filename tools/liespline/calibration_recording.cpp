@@ -32,7 +32,8 @@ nlohmann::json truth_json(const CalibrationRecording& recording, const std::stri
     const simulation::SimulatedCamera& camera = simulated.cameras[c];
     cameras.push_back({{"camera", "cam" + std::to_string(c)},
                        {"T_c_i", matrix_json(camera.T_c_i.matrix())},
-                       {"timeshift_cam_imu_ns", camera.time_offset_ns}});
+                       {"timeshift_cam_imu_ns", camera.time_offset_ns},
+                       {"line_delay_s", camera.line_delay_s}});
   }
   const simulation::ImuBiasSample& first = simulated.imu.biases.front();
   const simulation::ImuBiasSample& last = simulated.imu.biases.back();
@@ -103,6 +104,7 @@ CalibrationRecording simulate_calibration_recording(const CalibrationRecordingSe
       camchain.cameras.push_back(out);
     }
   }
+  for (simulation::SimulatedCamera& camera : options.cameras) camera.line_delay_s = settings.line_delay_s;
   options.camera_rate_hz = settings.camera_rate_hz;
   options.target = target;
   options.motion.board_centre_w = target.centre();

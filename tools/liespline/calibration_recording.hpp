@@ -24,6 +24,9 @@ struct CalibrationRecordingSettings {
   TimeNs start_ns = 1'700'000'000'000'000'000;
   double camera_rate_hz = 20.0;
   double pixel_sigma_px = 0.5;
+  /// Every camera's line delay δ [s/row] (0: global shutter): the simulator sees each corner at
+  /// its row's time, and --render draws rolling-shutter images with it.
+  double line_delay_s = 0.0;
   io::ImuNoise imu_noise;      ///< densities; rate_hz is replaced by imu_rate_hz
   double imu_rate_hz = 200.0;
   Eigen::Vector3d initial_gyroscope_bias = Eigen::Vector3d::Zero();

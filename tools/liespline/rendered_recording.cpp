@@ -1,5 +1,6 @@
 #include "rendered_recording.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <system_error>
@@ -12,6 +13,7 @@
 #include "liespline/spline/pose_kinematics.hpp"
 #include "liespline/vision/aprilgrid_renderer.hpp"
 #include "liespline/vision/png_codec.hpp"
+#include "number_checks.hpp"
 #include "output_paths.hpp"
 #include "parallel_jobs.hpp"
 
@@ -33,6 +35,18 @@ struct Exposure {
   TimeNs t_imu_ns;
   TimeNs stamp_ns;  ///< the camera's clock: t_imu − τ_c
 };
+
+/// The exposure must fit in a frame period (a camera cannot expose longer) and its half in the
+/// frame margin (the trajectory has no pose before the first exposure's start minus the margin).
+void check_exposure_time(const CalibrationRecording& recording, double exposure_time_s) {
+  const double period_s = 1.0 / recording.options.camera_rate_hz;
+  const double limit_s = std::min(period_s, 2.0 * ns_to_seconds(recording.options.frame_margin_ns));
+  if (!(std::isfinite(exposure_time_s) && exposure_time_s >= 0.0 && exposure_time_s <= limit_s)) {
+    throw InvalidArgument("--render-exposure: " + shortest(exposure_time_s) + " s is invalid; it must be in [0, " +
+                          shortest(limit_s) + "] s (the frame period and twice the trajectory's " +
+                          shortest(ns_to_seconds(recording.options.frame_margin_ns)) + " s margin)");
+  }
+}
 
 }  // namespace
 
@@ -68,12 +82,7 @@ void StagedImageFolder::commit() {
 StagedImageFolder render_recording_images(const CalibrationRecording& recording, const fs::path& directory,
                                           const RenderSettings& settings, bool show_progress) {
   const auto& simulated = recording.simulated;
-  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
-    if (simulated.cameras[c].line_delay_s != 0.0) {
-      throw InvalidArgument("--render: camera " + std::to_string(c) +
-                            " has a rolling shutter (line delay); the renderer draws global-shutter images only");
-    }
-  }
+  check_exposure_time(recording, settings.exposure_time_s);
   check_rendered_folder(directory);
   std::vector<Exposure> exposures;
   for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
@@ -107,14 +116,23 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
       [&](std::size_t k, int) {
         const Exposure& e = exposures[k];
         const simulation::SimulatedCamera& camera = simulated.cameras[std::size_t(e.camera)];
-        const PoseKinematics<double> pose = pose_kinematics<kValue>(simulated.trajectory, e.t_imu_ns);
-        const SE3d T_c_t = camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
+        // τ [s] after the image's IMU time, in integer ns as the simulator rounds a row's time.
+        const auto T_c_t_at = [&](double tau_s) {
+          const PoseKinematics<double> pose =
+              pose_kinematics<kValue>(simulated.trajectory, e.t_imu_ns + TimeNs(std::llround(tau_s * 1e9)));
+          return camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
+        };
+        const vision::AprilGridExposure exposure{.exposure_time_s = settings.exposure_time_s,
+                                                 .sub_exposures = settings.sub_exposures,
+                                                 .line_delay_s = camera.line_delay_s};
         vision::AprilGridRenderOptions options;
         options.supersampling = settings.supersampling;
+        options.vignetting = settings.vignetting;
         options.noise_sigma = settings.noise_sigma;
         // One noise stream per image, from the recording's seed: the same images for any thread count.
         options.noise_seed = recording.options.seed * 1'000'003u + k;
-        const vision::GrayImage image = vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t, options);
+        const vision::GrayImage image =
+            vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t_at, exposure, options);
         write_bytes(staging_path / ("cam" + std::to_string(e.camera)) / "data" / (std::to_string(e.stamp_ns) + ".png"),
                     vision::encode_png(image));
       },

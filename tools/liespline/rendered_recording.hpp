@@ -7,8 +7,13 @@
 //   mav0/camN/data/<t>.png      8-bit grayscale, the camchain's resolution
 //   mav0/imu0/data.csv          the IMU measurements (EuRoC CSV, as imu0.csv)
 //
-// The images are global-shutter (a camera with a line delay is refused) and sharp; the corners
-// in them are the exact projections that corners.csv holds before its pixel noise.
+// Each image is exposed as the simulator sees its corners: camera c's image stamped t_cam is
+// drawn along T_c_t(τ) = T_c_i·T_w_i(t_cam + τ_c + τ)⁻¹ (world = target), row r at τ = r·δ_c
+// (the simulated camera's line delay, `simulate --line-delay`: a rolling shutter when > 0), over
+// an exposure of `exposure_time_s` centred on that time (motion blur when > 0; the stamp is the
+// middle of row 0's exposure), vignetting and pixel noise on top (vision/aprilgrid_renderer.hpp).
+// The corners in a sharp image are the exact projections that corners.csv holds before its pixel
+// noise, with a rolling shutter each at its own row's time, as the simulator solves it.
 
 #include <algorithm>
 #include <cstddef>
@@ -23,6 +28,11 @@ namespace liespline::cli {
 struct RenderSettings {
   double noise_sigma = 2.0;  ///< Gaussian pixel noise [grey levels], >= 0
   int supersampling = 4;     ///< S × S samples per edge pixel
+  /// Exposure time e [s] (0: sharp), at most the frame period and twice the simulator's frame
+  /// margin (the trajectory must cover it), in `sub_exposures` samples.
+  double exposure_time_s = 0.0;
+  int sub_exposures = 8;
+  double vignetting = 0.0;   ///< the corners' brightness falls to 1 − vignetting, in [0, 1]
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));  ///< images rendered at once, >= 1
 };
 
@@ -54,8 +64,9 @@ class StagedImageFolder {
 };
 
 /// Renders the images of every camera into a StagedImageFolder for `directory`/mav0, with a
-/// progress bar on stderr if `show_progress`. InvalidArgument for a camera with a rolling shutter
-/// or a checkerboard target; io::FileError when a file cannot be written (nothing is left behind).
+/// progress bar on stderr if `show_progress`. InvalidArgument for a checkerboard target or an
+/// exposure time the recording cannot cover (naming it and the limit); io::FileError when a file
+/// cannot be written (nothing is left behind).
 StagedImageFolder render_recording_images(const CalibrationRecording& recording, const std::filesystem::path& directory,
                                           const RenderSettings& settings, bool show_progress);
 

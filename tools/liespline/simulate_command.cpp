@@ -47,6 +47,7 @@ struct SimulateOptions {
   std::optional<std::string> target_path;
   double camera_rate_hz = 20.0;
   double pixel_sigma_px = 0.5;
+  double line_delay_s = 0.0;
   bool render = false;
   RenderSettings render_settings;
 };
@@ -73,6 +74,7 @@ void run_simulate_calibration(const SimulateOptions& options) {
   settings.start_ns = options.start_ns;
   settings.camera_rate_hz = options.camera_rate_hz;
   settings.pixel_sigma_px = options.pixel_sigma_px;
+  settings.line_delay_s = options.line_delay_s;
   settings.imu_noise = options.imu_noise_path ? io::read_imu_noise(*options.imu_noise_path) : default_imu_noise();
   settings.imu_rate_hz = options.imu_rate_hz.value_or(settings.imu_noise.rate_hz);
   settings.initial_gyroscope_bias = vector3_option(options.gyro_bias);
@@ -104,12 +106,14 @@ void run_simulate_calibration(const SimulateOptions& options) {
             << "  " << files.camchain.string() << "  the cameras' intrinsics (Kalibr camchain.yaml)\n"
             << "  " << files.target.string() << "  the target (Kalibr target yaml)\n"
             << "  " << files.truth_camchain.string() << "  the true T_cam_imu, timeshift_cam_imu, T_cn_cnm1\n"
-            << "  " << files.truth.string() << "  gravity, biases, T_c_i and tau_c per camera\n"
+            << "  " << files.truth.string() << "  gravity, biases, T_c_i, tau_c and line delay per camera\n"
             << "  " << files.trajectory.string() << "  the true IMU trajectory T_w_i (world = target frame)\n";
   if (images) {
     std::cout << "  " << images->target().string() << "  " << images->images()
               << " rendered images (ASL folders camN/data.csv, camN/data/<t>.png; imu0/data.csv), noise sigma "
-              << options.render_settings.noise_sigma << " grey levels\n";
+              << options.render_settings.noise_sigma << " grey levels, exposure "
+              << options.render_settings.exposure_time_s << " s, vignetting " << options.render_settings.vignetting
+              << ", line delay " << options.line_delay_s << " s/row\n";
   }
 }
 
@@ -180,12 +184,15 @@ constexpr const char* kFooter =
     "  camchain.yaml               the cameras' intrinsics only (Kalibr camchain.yaml, the input of a calibration)\n"
     "  aprilgrid.yaml              the target (Kalibr; checkerboard.yaml for a checkerboard --target)\n"
     "  truth-camchain-imucam.yaml  the chain with the true T_cam_imu, timeshift_cam_imu and T_cn_cnm1\n"
-    "  truth.json                  gravity, biases at the first and last IMU sample, T_c_i (4x4) and\n"
-    "                              timeshift_cam_imu_ns per camera, the trajectory's file name\n"
+    "  truth.json                  gravity, biases at the first and last IMU sample, T_c_i (4x4),\n"
+    "                              timeshift_cam_imu_ns and line_delay_s per camera, the trajectory's file name\n"
     "  truth-trajectory.json       the true IMU trajectory T_w_i (liespline-spline/1, R3xSO3)\n"
     "With --render also mav0/ (an ASL folder, as EuRoC and TUM-VI ship calibration sequences): camN/data.csv\n"
     "(#timestamp [ns],filename; camera N's clock), camN/data/<timestamp>.png (8-bit grayscale, the AprilGrid\n"
-    "rendered at every exposure, global shutter, --render-noise) and imu0/data.csv (the IMU, as imu0.csv).";
+    "rendered at every exposure) and imu0/data.csv (the IMU, as imu0.csv). An image's timestamp is the middle of\n"
+    "its first row's exposure: row r is exposed over t + r * line_delay +- exposure/2 (--line-delay: rolling\n"
+    "shutter; --render-exposure: motion blur, in --render-sub-exposures steps); then the vignetting\n"
+    "(level * (1 - vignetting * rho^2), rho = distance from the image centre / its corner's) and --render-noise.";
 
 /// The options that only --calibration takes.
 std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions& options) {
@@ -203,6 +210,12 @@ std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions
       sim->add_option("--pixel-sigma", options.pixel_sigma_px, "--calibration: corner noise per pixel axis [px]")
           ->check(non_negative_number())
           ->capture_default_str(),
+      sim->add_option("--line-delay", options.line_delay_s,
+                      "--calibration: every camera's rolling-shutter line delay [s/row] (0: global shutter); row v "
+                      "is seen at t + v * delay, in corners.csv and in the --render images; the rows must be read "
+                      "out within a frame period")
+          ->check(non_negative_number())
+          ->capture_default_str(),
       sim->add_flag("--render", options.render,
                     "--calibration: also render every exposure of every camera (AprilGrid only) into the ASL "
                     "folder mav0/ in --out-dir (camN/data.csv, camN/data/<timestamp>.png, imu0/data.csv), as a "
@@ -210,6 +223,22 @@ std::vector<CLI::Option*> add_calibration_options(CLI::App* sim, SimulateOptions
       sim->add_option("--render-noise", options.render_settings.noise_sigma,
                       "--render: Gaussian pixel noise of the images [grey levels]")
           ->check(non_negative_number())
+          ->capture_default_str(),
+      sim->add_option("--render-exposure", options.render_settings.exposure_time_s,
+                      "--render: exposure time [s] (0: sharp), centred on each row's time: motion blur; at most "
+                      "the frame period and " +
+                          shortest(2.0 * ns_to_seconds(simulation::CalibrationSimulationOptions{}.frame_margin_ns)) +
+                          " s (twice the trajectory's margin)")
+          ->check(non_negative_number())
+          ->capture_default_str(),
+      sim->add_option("--render-sub-exposures", options.render_settings.sub_exposures,
+                      "--render: sharp images averaged over an exposure (more: smoother blur, slower)")
+          ->check(CLI::Range(1, 256))
+          ->capture_default_str(),
+      sim->add_option("--render-vignetting", options.render_settings.vignetting,
+                      "--render: brightness lost at the image's corners, level * (1 - V * rho^2) (0: none)")
+          ->check(non_negative_number())
+          ->check(CLI::Range(0.0, 1.0))
           ->capture_default_str(),
       sim->add_option("--render-threads", options.render_settings.threads, "--render: images rendered at once")
           ->check(CLI::Range(1, 256))
