@@ -37,7 +37,8 @@ struct Exposure {
 };
 
 /// The exposure must fit in a frame period (a camera cannot expose longer) and its half in the
-/// frame margin (the trajectory has no pose before the first exposure's start minus the margin).
+/// frame margin (the trajectory begins that margin before the first exposure's time and ends it
+/// after the last row's).
 void check_exposure_time(const CalibrationRecording& recording, double exposure_time_s) {
   const double period_s = 1.0 / recording.options.camera_rate_hz;
   const double limit_s = std::min(period_s, 2.0 * ns_to_seconds(recording.options.frame_margin_ns));
