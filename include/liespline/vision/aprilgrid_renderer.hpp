@@ -28,11 +28,12 @@
 // sharp images, and with δ > 0 1.5–2 times that (each row casts its top and bottom corners and
 // projects the board's outline at its pose; measured in docs/detection.md).
 //
-// Vignetting (strength V, applied to every rendered level before the noise): the level is
-// multiplied by f = 1 − V·ρ², ρ the distance of the pixel's centre from the image's centre
-// ((W − 1)/2, (H − 1)/2) over the distance of the image's corner pixels from it, so the centre
-// keeps its level and the corners get (1 − V) of theirs (a quadratic approximation of the cos⁴
-// falloff; the image's centre rather than the principal point keeps it independent of the model).
+// Vignetting (strength V): every rendered level, already rounded, is multiplied by f = 1 − V·ρ²
+// before the noise and rounded again with it; ρ is the distance of the pixel's centre from the
+// image's centre ((W − 1)/2, (H − 1)/2) over the distance of the image's corner pixels from it, so
+// the centre keeps its level and the corners get (1 − V) of theirs (a quadratic approximation of
+// the cos⁴ falloff; the image's centre rather than the principal point keeps it independent of
+// the model).
 //
 // Noise: Gaussian, σ in grey levels, from a seeded generator (the same seed gives the same image),
 // added after the vignetting, then rounded and clipped to [0, 255].
