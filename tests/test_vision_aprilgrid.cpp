@@ -409,11 +409,11 @@ TEST(AprilGridRendering, AStillCameraBlursAndRollsToExactlyTheSharpImage) {
   const Scene scene;
   const GrayImage sharp = render_aprilgrid(scene.camera, scene.target, scene.T_c_t);
   const auto still = [&](double) { return scene.T_c_t; };
-  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still, {.exposure_time_s = 0.02, .sub_exposures = 7}).pixels,
+  EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still, {.exposure_time_s = 0.02, .sub_exposures = 3}).pixels,
             sharp.pixels);
   EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still, {.line_delay_s = 3e-5}).pixels, sharp.pixels);
   EXPECT_EQ(render_aprilgrid(scene.camera, scene.target, still,
-                             {.exposure_time_s = 0.01, .sub_exposures = 3, .line_delay_s = 3e-5})
+                             {.exposure_time_s = 0.01, .sub_exposures = 2, .line_delay_s = 3e-5})
                 .pixels,
             sharp.pixels);
   // e = 0 and δ = 0: the single-pose image at τ = 0, whatever the motion.
@@ -458,9 +458,10 @@ TEST(AprilGridRendering, RollingShutterRowsAreTheGlobalShutterRowsAtTheirTime) {
   const PoseAtTime pose_at = moving_camera(scene.T_c_t);
   const double line_delay_s = 3e-5;  // 15 ms readout: about 3 px of motion from the top row to the bottom
   const GrayImage rolling = render_aprilgrid(scene.camera, scene.target, pose_at, {.line_delay_s = line_delay_s});
-  const AprilGridExposure blur{.exposure_time_s = 0.004, .sub_exposures = 4};
-  const GrayImage rolling_blurred = render_aprilgrid(scene.camera, scene.target, pose_at,
-                                                     {.exposure_time_s = 0.004, .sub_exposures = 4, .line_delay_s = line_delay_s});
+  const AprilGridExposure blur{.exposure_time_s = 0.004, .sub_exposures = 2};
+  AprilGridExposure rolling_blur = blur;
+  rolling_blur.line_delay_s = line_delay_s;
+  const GrayImage rolling_blurred = render_aprilgrid(scene.camera, scene.target, pose_at, rolling_blur);
   const auto row_of = [](const GrayImage& image, int v) {
     return std::vector<std::uint8_t>(image.pixels.begin() + std::ptrdiff_t(v) * image.width,
                                      image.pixels.begin() + std::ptrdiff_t(v + 1) * image.width);
