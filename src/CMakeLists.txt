@@ -88,8 +88,9 @@ endif()
 # ---- vision: AprilGrid rendering and detection, ASL image folders (compiled); OpenCV (core,
 # imgproc, aruco: the tag36h11 codes the renderer draws; imgcodecs: PNG decoding and encoding,
 # vision/image_file.hpp says why) and libapriltag (the detector) stay private, out of the public
-# headers (vision/gray_image.hpp says why). Not installed yet: an installed static library would
-# make every consumer find OpenCV and libapriltag too. ----
+# headers (vision/gray_image.hpp says why). Installed as liespline::vision; being static, its
+# private OpenCV and libapriltag are in its link interface, so liesplineConfig.cmake finds them
+# (only when the package was built with the vision layer). ----
 option(LIESPLINE_BUILD_VISION "Build the vision layer (liespline::vision, needs OpenCV with aruco and libapriltag)" ON)
 if(LIESPLINE_BUILD_VISION)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs aruco)
@@ -109,4 +110,5 @@ if(LIESPLINE_BUILD_VISION)
   if(LIESPLINE_SANITIZE)
     target_compile_options(liespline_vision PRIVATE -O1)
   endif()
+  install(TARGETS liespline_vision EXPORT liesplineTargets)
 endif()

@@ -172,6 +172,7 @@ if(TARGET liespline)
     -DCONSUMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/cmake_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cmake_consumer
     -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_FLAGS=${consumer_flags} -DLINKER_FLAGS=${consumer_flags}
+    -DEXPECT_VISION=$<TARGET_EXISTS:liespline_vision>
     -P ${PROJECT_SOURCE_DIR}/examples/cmake_consumer/run_consumer_test.cmake)
   set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600 LABELS install)
 endif()

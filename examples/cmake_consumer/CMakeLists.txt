@@ -12,3 +12,11 @@ message(STATUS "liespline_DIR: ${liespline_DIR}")
 add_executable(liespline_consumer main.cpp)
 target_compile_features(liespline_consumer PRIVATE cxx_std_20)
 target_link_libraries(liespline_consumer PRIVATE liespline::core liespline::io)
+
+# The vision layer, when the package has it (built with LIESPLINE_BUILD_VISION): render an
+# AprilGrid and detect it.
+if(TARGET liespline::vision)
+  add_executable(liespline_vision_consumer vision_main.cpp)
+  target_compile_features(liespline_vision_consumer PRIVATE cxx_std_20)
+  target_link_libraries(liespline_vision_consumer PRIVATE liespline::vision)
+endif()
