@@ -16,7 +16,9 @@
 //   autodiff            ceres::Jet through our O(k) recurrences, with the paper's blocks: one
 //                       per camera frame (the trajectory evaluated once per frame, every
 //                       derivative in one pass, the Huber loss per corner inside) and one
-//                       fixed-size ceres::AutoDiffCostFunction per IMU sample
+//                       fixed-size ceres::AutoDiffCostFunction per IMU sample (the library's
+//                       FrameAutodiffBlocks, src/optimisation/frame_autodiff_blocks.hpp, what
+//                       CameraImuCalibrationOptions::jacobians = autodiff runs)
 //   baseline_autodiff   the same with the trajectory evaluated by the prior work's product rule
 //                       (bench/baseline/baseline_pose_models.hpp)
 // Counters: solve_s (the whole solve_calibration), jacobian_s, linear_solver_s (Ceres' split),
@@ -34,7 +36,6 @@
 //        -DLIESPLINE_BUILD_TESTS=OFF [-DLIESPLINE_NATIVE=ON]
 
 #include <benchmark/benchmark.h>
-#include <ceres/dynamic_autodiff_cost_function.h>
 
 #include <algorithm>
 #include <cmath>
@@ -45,8 +46,7 @@
 
 #include "baseline/baseline_pose_models.hpp"
 #include "camera_imu_problem.hpp"
-#include "liespline/optimisation/residuals/cost_functions.hpp"
-#include "liespline/optimisation/residuals/segment_batch.hpp"
+#include "frame_autodiff_blocks.hpp"
 #include "liespline/simulation/calibration_simulator.hpp"
 
 namespace liespline::bench {
@@ -54,64 +54,6 @@ namespace {
 
 constexpr int K = kCalibrationOrder;
 using Cameras = CameraModelList<DoubleSphereCamera>;
-
-/// The corners of one frame as one functor for ceres::DynamicAutoDiffCostFunction: the
-/// trajectory evaluated once (the corners share the frame's time), then every corner, each with
-/// the Huber loss applied inside as SegmentBatchCostFunction does (r̂ = √(ρ(s)/s)·r, s = ‖r‖²), so
-/// that cost, gradient and Gauss–Newton matrix are those of the analytic frame block.
-template <class Residual>
-struct FrameFunctor {
-  std::vector<Residual> corners;
-  double huber_scale;  // Ceres' HuberLoss(a): ρ(s) = s for s ≤ a², 2a√s − a² beyond; 0: no loss
-
-  template <class T>
-  bool operator()(const T* const* p, T* r) const {
-    using std::sqrt;
-    const auto trajectory = corners.front().trajectory_kinematics(p);
-    const double b = huber_scale * huber_scale;
-    for (std::size_t n = 0; n < corners.size(); ++n) {
-      T* rn = r + 2 * n;
-      if (!corners[n].residual(trajectory, p, rn)) return false;
-      const T s = rn[0] * rn[0] + rn[1] * rn[1];
-      if (huber_scale > 0.0 && s > T(b)) {
-        const T g = sqrt((T(2.0 * huber_scale) * sqrt(s) - T(b)) / s);
-        rn[0] *= g;
-        rn[1] *= g;
-      }
-    }
-    return true;
-  }
-};
-
-/// ceres::Jet through the residuals' templated operator(), with the blocks the paper's Ceres
-/// variants have: one per camera frame (FrameFunctor, every derivative in one pass) and one per
-/// IMU sample (a fixed-size ceres::AutoDiffCostFunction). The loss must be the problem's Huber.
-struct AutodiffBlocks {
-  double huber_scale;
-
-  template <class Residual>
-  void add(ceres::Problem& problem, const std::vector<Residual>& residuals, const std::vector<double*>& blocks,
-           ceres::LossFunction* loss) const {
-    if constexpr (SharedTrajectoryResidual<Residual>) {
-      for (const Residual& r : residuals) {
-        if (r.location().u != residuals.front().location().u) throw InvalidArgument("a frame's corners at different times");
-      }
-      constexpr int kStride = [] {
-        int sum = 0;
-        for (int size : Residual::Layout::ambient_sizes) sum += size;
-        return sum;
-      }();
-      using Functor = FrameFunctor<Residual>;
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<Functor, kStride>(
-          new Functor{residuals, loss != nullptr ? huber_scale : 0.0});
-      for (int size : Residual::Layout::ambient_sizes) cost->AddParameterBlock(size);
-      cost->SetNumResiduals(static_cast<int>(2 * residuals.size()));
-      problem.AddResidualBlock(cost, nullptr, blocks);
-    } else {
-      for (const Residual& r : residuals) problem.AddResidualBlock(make_autodiff_cost_function(r).release(), loss, blocks);
-    }
-  }
-};
 
 struct Recording {
   simulation::CalibrationSimulationOptions options;
@@ -276,7 +218,7 @@ void register_model(const char* name, TrajectoryModel model, auto baseline) {
   add("analytic_per_residual", [model](benchmark::State& s) {
     solve<Model<K>>(s, model, fitting::AnalyticBlocks{ResidualBlocks::kPerMeasurement});
   });
-  const AutodiffBlocks autodiff{CameraImuCalibrationOptions{}.huber_scale};  // recording().calibration's
+  const fitting::FrameAutodiffBlocks autodiff{CameraImuCalibrationOptions{}.huber_scale};  // recording().calibration's
   add("autodiff", [model, autodiff](benchmark::State& s) { solve<Model<K>>(s, model, autodiff); });
   add("baseline_autodiff", [model, autodiff](benchmark::State& s) { solve<Baseline>(s, model, autodiff); });
 }

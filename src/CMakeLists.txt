@@ -61,7 +61,8 @@ if(LIESPLINE_BUILD_CERES)
   configure_file(optimisation/fit_orders.hpp.in ${generated_include}/liespline/optimisation/fit_orders.hpp @ONLY)
 
   set(liespline_fit_sources optimisation/trajectory_fitter.cpp optimisation/fit_report.cpp optimisation/fit_solver.cpp
-    optimisation/imu_blocks.cpp optimisation/bias_blocks.cpp optimisation/camera_imu_calibration.cpp)
+    optimisation/imu_blocks.cpp optimisation/bias_blocks.cpp optimisation/camera_imu_calibration.cpp
+    optimisation/camera_imu_calibration_autodiff.cpp)
   foreach(FIT_MODEL IN ITEMS Split SE3 SO3)
     foreach(FIT_ORDER IN LISTS LIESPLINE_FIT_ORDERS)
       set(instance ${CMAKE_CURRENT_BINARY_DIR}/optimisation/fit_${FIT_MODEL}_order_${FIT_ORDER}.cpp)

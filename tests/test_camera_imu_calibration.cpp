@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -49,10 +50,11 @@ ImuNoise simulated_imu_noise(const simulation::CalibrationSimulationOptions& opt
 }
 
 template <class Simulated>
-CameraImuCalibrationInput calibration_input(const Simulated& sim, const simulation::CalibrationSimulationOptions& o) {
+CameraImuCalibrationInput calibration_input(const Simulated& sim, const simulation::CalibrationSimulationOptions& o,
+                                            int corner_stride = kCornerStride) {
   CameraImuCalibrationInput input{sim.frames, o.target, {}, sim.imu.measurements, simulated_imu_noise(o)};
   for (io::CornerFrame& frame : input.frames) {
-    std::erase_if(frame.corners, [](const io::CornerPixel& c) { return c.corner_id % kCornerStride != 0; });
+    std::erase_if(frame.corners, [&](const io::CornerPixel& c) { return c.corner_id % corner_stride != 0; });
   }
   for (const auto& camera : sim.cameras) input.cameras.push_back({camera.intrinsics, std::nullopt, std::nullopt});
   return input;
@@ -355,6 +357,70 @@ TEST(CameraImuCalibration, TheSE3ModelRecoversTheRigToo) {
   }
 }
 
+// ---------------------------------------------------------------- autodiff
+
+// JacobianMode::kAutodiff (ceres::Jet through the same residuals, one block per frame with the
+// Huber loss inside) solves the same problem as the analytic Jacobians: from the same start the
+// same Levenberg–Marquardt steps up to round-off (the cost after every iteration), so the same
+// T_c_i, τ_c and cost in the same iterations. A 3.5 s recording with every second corner
+// (autodiff is the slow one: measured 3.7 s against 0.15 s); the sanitizer build compares the
+// first three iterations only (the steps are the same ones, converged or not) on its default
+// recording.
+TEST(CameraImuCalibration, AutodiffConvergesToTheAnalyticCalibration) {
+  const CameraImuCalibrationInput input = kShort ? default_input() : [] {
+    simulation::CalibrationSimulationOptions simulation = simulation_options();
+    simulation.motion.duration_s = 3.5;
+    return calibration_input(simulation::simulate_calibration(simulation), simulation, 2);
+  }();
+  CameraImuCalibrationOptions options;
+  if (kShort) {
+    options.max_iterations = 3;
+    options.compute_covariance = false;
+  }
+  std::vector<FitProgress> steps[2];  // every iteration of each solve
+  options.progress = [&](const FitProgress& p) { steps[0].push_back(p); };
+  const CameraImuCalibrationResult analytic = calibrate_camera_imu(input, options);
+  options.jacobians = JacobianMode::kAutodiff;
+  options.compute_covariance = false;
+  options.progress = [&](const FitProgress& p) { steps[1].push_back(p); };
+  const CameraImuCalibrationResult autodiff = calibrate_camera_imu(input, options);
+  // The same steps: iteration by iteration the same cost, to round-off (measured: 1e-11 relative;
+  // with the Huber loss differentiated through instead of applied as Ceres does, the costs differed
+  // from the first step on and autodiff took 23 iterations to analytic's 14).
+  for (std::size_t i = 0; i < std::min(steps[0].size(), steps[1].size()); ++i) {
+    EXPECT_NEAR(steps[1][i].cost, steps[0][i].cost, 1e-8 * steps[0][i].cost) << "iteration " << i;
+    EXPECT_EQ(steps[1][i].step_accepted, steps[0][i].step_accepted) << "iteration " << i;
+  }
+  std::cout << "analytic: " << analytic.iterations << " iterations, solve " << analytic.solve_time_s
+            << " s (Jacobians " << analytic.jacobian_evaluation_time_s << " s); autodiff: " << autodiff.iterations
+            << " iterations, solve " << autodiff.solve_time_s << " s (Jacobians " << autodiff.jacobian_evaluation_time_s
+            << " s)\n";
+  if (!kShort) {
+    EXPECT_TRUE(analytic.converged) << analytic.termination;
+    EXPECT_TRUE(autodiff.converged) << autodiff.termination;
+  }
+  // Round-off can decide the last test of the tolerances, one iteration either way.
+  EXPECT_NEAR(autodiff.iterations, analytic.iterations, 1);
+  EXPECT_EQ(autodiff.solves, analytic.solves);
+  EXPECT_NEAR(autodiff.initial_cost, analytic.initial_cost, 1e-9 * analytic.initial_cost);
+  EXPECT_NEAR(autodiff.final_cost, analytic.final_cost, 1e-7 * analytic.final_cost);
+  ASSERT_EQ(autodiff.cameras.size(), analytic.cameras.size());
+  for (std::size_t c = 0; c < analytic.cameras.size(); ++c) {
+    const CalibratedCamera &a = analytic.cameras[c], &b = autodiff.cameras[c];
+    EXPECT_EQ(b.corners, a.corners) << "camera " << c;
+    const Eigen::Matrix<double, 6, 1> d = (a.camera_from_imu.inverse() * b.camera_from_imu).log();
+    std::cout << "camera " << c << ": autodiff - analytic |dp| " << 1e3 * d.head<3>().norm() << " mm, |dR| "
+              << d.tail<3>().norm() << " rad, dtau " << 1e6 * (b.time_offset_s - a.time_offset_s) << " us\n";
+    // Round-off apart: 1 µm, 1 µrad, 10 ns (measured: 1e-8 m, 2e-9 rad, 0.1 ns), and below 1e-3 σ.
+    EXPECT_LT(d.head<3>().norm(), 1e-6) << "camera " << c;
+    EXPECT_LT(d.tail<3>().norm(), 1e-6) << "camera " << c;
+    EXPECT_NEAR(b.time_offset_s, a.time_offset_s, 1e-8) << "camera " << c;
+    if (kShort) continue;
+    ASSERT_TRUE(a.camera_from_imu_sigma && a.time_offset_sigma_s) << "camera " << c;
+    for (int i = 0; i < 6; ++i) EXPECT_LT(std::abs(d[i]), 1e-3 * (*a.camera_from_imu_sigma)[i]) << "camera " << c << " " << i;
+  }
+}
+
 /// Runs the calibration and returns the InvalidArgument's message ("" if none was thrown).
 std::string refusal(const CameraImuCalibrationInput& input, CameraImuCalibrationOptions options = {}) {
   try {
@@ -413,6 +479,7 @@ TEST(CameraImuCalibration, OptionsOutOfRangeAreNamedWithTheirValue) {
       {[](auto& o) { o.max_iterations = 0; }, "max_iterations = 0 is invalid"},
       {[](auto& o) { o.order = 4; }, "order = 4 is not compiled for the calibration; it must be 5"},
       {[](auto& o) { o.model = TrajectoryModel::kSO3; }, "model = so3 cannot be calibrated"},
+      {[](auto& o) { o.jacobians = static_cast<JacobianMode>(7); }, "jacobians = 7 is not a JacobianMode"},
   };
   for (const Case& c : cases) {
     CameraImuCalibrationOptions options;

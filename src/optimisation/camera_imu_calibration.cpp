@@ -59,6 +59,9 @@ void check_options(const CameraImuCalibrationOptions& o) {
     fail("{0} = " + number(o.min_excitation_rad_s) + " is invalid; it must be finite and >= 0", {"min_excitation_rad_s"});
   }
   if (o.bias_model == BiasModel::kRandomWalkSpline) at_least(o.bias_knot_spacing_ns, 1, "bias_knot_spacing_ns");
+  if (o.jacobians != JacobianMode::kAnalytic && o.jacobians != JacobianMode::kAutodiff) {
+    fail("{0} = " + std::to_string(static_cast<int>(o.jacobians)) + " is not a JacobianMode", {"jacobians"});
+  }
   at_least(o.threads, 1, "threads");
   at_least(o.max_iterations, 1, "max_iterations");
   require_positive(o.function_tolerance, "function_tolerance");
@@ -510,8 +513,13 @@ CameraImuCalibrationResult calibrate_camera_imu(const CameraImuCalibrationInput&
   constexpr int K = kCalibrationOrder;
   CameraImuCalibrationResult result;
   fitting::CalibrationStart start = fitting::initialise_calibration(input, options, result);
-  if (start.x.se3) fitting::solve_calibration<SE3PoseModel<K>>(input, options, start, fitting::AnalyticBlocks{}, result);
-  else fitting::solve_calibration<SplitPoseModel<K>>(input, options, start, fitting::AnalyticBlocks{}, result);
+  if (options.jacobians == JacobianMode::kAutodiff) {
+    fitting::solve_calibration_by_autodiff(input, options, start, result);
+  } else if (start.x.se3) {
+    fitting::solve_calibration<SE3PoseModel<K>>(input, options, start, fitting::AnalyticBlocks{}, result);
+  } else {
+    fitting::solve_calibration<SplitPoseModel<K>>(input, options, start, fitting::AnalyticBlocks{}, result);
+  }
   fitting::finish_calibration(input, options, start.x, result);
   return result;
 }

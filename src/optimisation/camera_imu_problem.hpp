@@ -10,7 +10,8 @@
 //
 // Model is the trajectory's pose model (pose_models.hpp, or a baseline one in bench/), Costs how
 // a list of residuals on the same blocks becomes Ceres residual blocks (residual_stream.hpp:
-// AnalyticBlocks, AutodiffBlocks), Cameras the camera models the problem can hold (all by
+// AnalyticBlocks, AutodiffBlocks; frame_autodiff_blocks.hpp: FrameAutodiffBlocks, what
+// solve_calibration_by_autodiff uses), Cameras the camera models the problem can hold (all by
 // default; the benchmark compiles its one).
 
 #include <algorithm>
@@ -365,5 +366,10 @@ void solve_calibration(const CameraImuCalibrationInput& input, const CameraImuCa
 
   problem.statistics(result);
 }
+
+/// Steps 4 and 5 with JacobianMode::kAutodiff (frame_autodiff_blocks.hpp) on start.x's model:
+/// compiled in camera_imu_calibration_autodiff.cpp, beside the analytic solve's unit.
+void solve_calibration_by_autodiff(const CameraImuCalibrationInput& input, const CameraImuCalibrationOptions& options,
+                                   CalibrationStart& start, CameraImuCalibrationResult& result);
 
 }  // namespace liespline::fitting

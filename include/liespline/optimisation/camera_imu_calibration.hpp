@@ -32,8 +32,9 @@
 //     marginalised over the rest.
 //
 // Compiled for the split R³ × SO(3) and the joint SE(3) trajectory at order 5 only (the paper's
-// Table 3: K = 5, Δt = 10 ms), one instantiation each, to keep the unit's compile time down; other
-// orders and the SO(3) model are refused with InvalidArgument. This header is Ceres-free.
+// Table 3: K = 5, Δt = 10 ms), one instantiation each per JacobianMode (the autodiff one in a
+// translation unit of its own, so that the two compile in parallel), to keep the compile time
+// down; other orders and the SO(3) model are refused with InvalidArgument. This header is Ceres-free.
 
 #include <cstddef>
 #include <functional>
@@ -110,6 +111,12 @@ struct CameraImuCalibrationOptions {
   /// given values. The target must then be seen at varied distances and angles over the image;
   /// intrinsics the motion does not determine leave the posterior σ unset (warned about).
   bool estimate_intrinsics = false;
+  /// How Ceres gets the Jacobians (the fitter's choice, fit_choice_names.hpp): analytic, one block
+  /// per camera frame and per IMU knot interval; or ceres::Jet through the same residuals, one block
+  /// per camera frame (the trajectory evaluated once, the Huber loss inside) and one per IMU
+  /// sample, as the paper's Ceres variants have: the reference the analytic speed-up is measured
+  /// against (`liespline demo --calibration`). Both solve the same problem.
+  JacobianMode jacobians = JacobianMode::kAnalytic;
   int threads = 1;
   int max_iterations = 50;
   double function_tolerance = 1e-10;
