@@ -25,6 +25,8 @@ add_executable(liespline
   simulation_scenario.cpp
   calibration_recording.cpp
   rendered_recording.cpp
+  image_detection.cpp
+  calibration_report.cpp
   plot_script.cpp
   output_file.cpp
   output_paths.cpp

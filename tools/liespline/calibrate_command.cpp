@@ -28,6 +28,7 @@
 #include "liespline/io/text_parsing.hpp"
 #include "liespline/optimisation/camera_imu_calibration.hpp"
 #include "liespline/optimisation/fit_choice_names.hpp"
+#include "calibration_report.hpp"
 #include "choice_option.hpp"
 #include "help_format.hpp"
 #include "measurement_files.hpp"
@@ -35,8 +36,6 @@
 #include "output_paths.hpp"
 #include "output_set.hpp"
 #include "progress_lines.hpp"
-#include "plot_script.hpp"
-#include "sample_csv.hpp"
 #include "subcommands.hpp"
 #include "vector_option.hpp"
 
@@ -58,153 +57,17 @@ struct CalibrateCommandOptions {
   bool quiet = false;
 };
 
-// The files --plot DIR holds: the tables written here, then the script's figures.
-constexpr const char* kPlotFiles[] = {"calibration_corners.csv", "calibration_report.json", "reprojection_time.png",
-                                      "reprojection_image.png", "imu.png"};
-
 std::vector<OutputPath> output_paths(const CalibrateCommandOptions& o) {
   std::vector<OutputPath> outputs = {{"--out", o.out_path}};
   if (o.report_json_path) outputs.push_back({"--report-json", *o.report_json_path});
   if (o.plot_dir) {
-    outputs.push_back({"--plot", *o.plot_dir, OutputPath::Kind::kDirectory});
-    for (const char* name : kPlotFiles) {
-      outputs.push_back({"--plot", std::filesystem::path(*o.plot_dir) / name, OutputPath::Kind::kFileInNewDirectories});
-    }
+    for (const OutputPath& path : calibration_plot_output_paths("--plot", *o.plot_dir)) outputs.push_back(path);
   }
   return outputs;
 }
 
 std::string triple(const Eigen::Vector3d& v, int decimals) {
   return fixed(v.x(), decimals) + " " + fixed(v.y(), decimals) + " " + fixed(v.z(), decimals);
-}
-
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json matrix_json(const Eigen::Matrix4d& m) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
-  return rows;
-}
-
-/// SE3 as translation, quaternion (x, y, z, w) and the 4x4 matrix.
-json se3_json(const SE3d& T) {
-  const Eigen::Vector4d q = T.rotation().parameters();
-  return {{"translation", vec(T.translation())},
-          {"quaternion", json::array({q[0], q[1], q[2], q[3]})},
-          {"matrix", matrix_json(T.matrix())}};
-}
-
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
-/// The camera's intrinsics: model names, parameter names and values (Kalibr's order), and their σ.
-json intrinsics_json(const CalibratedCamera& c) {
-  const CameraIntrinsics& k = c.intrinsics;
-  json names = json::array();
-  for (std::size_t i = 0; i < k.parameters.size(); ++i) names.push_back(parameter_names_text(k.kind, int(i), int(i) + 1));
-  return {{"camera_model", std::string(camera_model_name(k.kind))},
-          {"distortion_model", std::string(distortion_model_name(k.kind))},
-          {"parameter_names", names},
-          {"parameters", k.parameters},
-          {"sigma", c.intrinsics_sigma ? json(*c.intrinsics_sigma) : json(nullptr)}};
-}
-
-json residual_rms_json(const SensorResidualRms& s) {
-  return {{"sensor", s.sensor},
-          {"unit", s.unit},
-          {"count", s.count},
-          {"rms", vec(s.rms)},
-          {"sigma", vec(s.sigma)},
-          {"normalised_rms", vec(s.normalised_rms)},
-          {"lag1_correlation", vec(s.lag1_correlation)},
-          {"normalised_robust_scale", vec(s.normalised_robust_scale)},
-          {"outlier_fraction", s.outlier_fraction},
-          {"sigma_scale", s.sigma_scale}};
-}
-
-/// The result as JSON, keyed by the result's field names.
-json result_json(const CameraImuCalibrationResult& r) {
-  json cameras = json::array();
-  for (const CalibratedCamera& c : r.cameras) {
-    json sigma = nullptr;
-    if (c.camera_from_imu_sigma) {
-      const Eigen::Matrix<double, 6, 1>& s = *c.camera_from_imu_sigma;
-      sigma = {{"translation", vec(s.head<3>())}, {"rotation", vec(s.tail<3>())}};
-    }
-    cameras.push_back({{"camera_from_imu", se3_json(c.camera_from_imu)},
-                       {"initial_camera_from_imu", se3_json(c.initial_camera_from_imu)},
-                       {"camera_from_imu_sigma", sigma},
-                       {"time_offset_s", c.time_offset_s},
-                       {"initial_time_offset_s", c.initial_time_offset_s},
-                       {"time_offset_sigma_s", optional_number(c.time_offset_sigma_s)},
-                       {"intrinsics", intrinsics_json(c)},
-                       {"frames", c.frames},
-                       {"frames_used", c.frames_used},
-                       {"frames_rejected", c.frames_rejected},
-                       {"frames_outside", c.frames_outside},
-                       {"corners", c.corners},
-                       {"reprojection_rms_px", c.reprojection_rms_px},
-                       {"outliers", c.outliers}});
-  }
-  json residuals = json::array();
-  for (const SensorResidualRms& s : r.imu_residual_rms) residuals.push_back(residual_rms_json(s));
-  json warnings = json::array();
-  for (const FitWarning& w : r.warnings) warnings.push_back({{"sensor", w.sensor}, {"message", w.message}});
-  // A bias spline as its knots and control points (Rn, dim 3, order kBiasSplineOrder).
-  const auto spline_json = [](const std::optional<io::SplineDescription>& spline) -> json {
-    if (!spline) return nullptr;
-    json points = json::array();
-    for (const Eigen::VectorXd& p : spline->control_points) points.push_back({p[0], p[1], p[2]});
-    return {{"order", spline->order}, {"t0_ns", spline->t0_ns}, {"dt_ns", spline->dt_ns}, {"control_points", points}};
-  };
-  return {{"cameras", cameras},
-          {"gyroscope_bias", vec(r.gyroscope_bias)},
-          {"accelerometer_bias", vec(r.accelerometer_bias)},
-          {"gyroscope_bias_spline", spline_json(r.gyroscope_bias_spline)},
-          {"accelerometer_bias_spline", spline_json(r.accelerometer_bias_spline)},
-          {"gravity", vec(r.gravity)},
-          {"gyroscope_normalised_rms", r.gyroscope_normalised_rms},
-          {"accelerometer_normalised_rms", r.accelerometer_normalised_rms},
-          {"imu_residual_rms", residuals},
-          {"warnings", warnings},
-          {"imu_samples", r.imu_samples},
-          {"t_min_ns", r.t_min_ns},
-          {"t_max_ns", r.t_max_ns},
-          {"dt_ns", r.dt_ns},
-          {"num_control_points", r.num_control_points},
-          {"iterations", r.iterations},
-          {"solves", r.solves},
-          {"initial_cost", r.initial_cost},
-          {"final_cost", r.final_cost},
-          {"termination", r.termination},
-          {"converged", r.converged},
-          {"initialisation_time_s", r.initialisation_time_s},
-          {"solve_time_s", r.solve_time_s},
-          {"covariance_time_s", r.covariance_time_s}};
-}
-
-/// The options the calibration ran with, keyed by CameraImuCalibrationOptions' field names.
-json options_json(const CameraImuCalibrationOptions& o) {
-  return {{"model", std::string(to_name(o.model))},
-          {"order", o.order},
-          {"knot_spacing_ns", o.knot_spacing_ns},
-          {"pixel_sigma_px", o.pixel_sigma_px},
-          {"huber", o.huber},
-          {"huber_scale", o.huber_scale},
-          {"min_frames", o.min_frames},
-          {"max_time_offset_s", o.max_time_offset_s},
-          {"min_excitation_rad_s", o.min_excitation_rad_s},
-          {"bias_model", std::string(to_name(o.bias_model))},
-          {"bias_knot_spacing_ns", o.bias_knot_spacing_ns},
-          {"estimate_intrinsics", o.estimate_intrinsics},
-          {"threads", o.threads},
-          {"max_iterations", o.max_iterations},
-          {"function_tolerance", o.function_tolerance},
-          {"gradient_tolerance", o.gradient_tolerance},
-          {"parameter_tolerance", o.parameter_tolerance},
-          {"compute_covariance", o.compute_covariance},
-          {"covariance_algorithm", o.covariance_algorithm == CovarianceAlgorithm::kCeresSparseQR
-                                       ? "ceres_sparse_qr"
-                                       : "marginal_information"}};
 }
 
 /// "rotation 12.3456 deg about (x, y, z)" of a rotation vector.
@@ -297,26 +160,6 @@ std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibra
   return out.str();
 }
 
-void write_corner_table(std::ostream& out, const CameraImuCalibrationResult& r) {
-  out << "camera,t_s,corner_id,u,v,error_u,error_v\n";
-  std::string line;
-  for (std::size_t c = 0; c < r.cameras.size(); ++c) {
-    for (const CornerError& e : r.cameras[c].corner_errors) {
-      line = std::to_string(c) + ",";
-      append_number(line, ns_to_seconds(e.t_ns - r.t_min_ns));
-      line += "," + std::to_string(e.corner_id) + ",";
-      append_number(line, e.pixel.x());
-      line += ',';
-      append_number(line, e.pixel.y());
-      line += ',';
-      append_number(line, e.error_px.x());
-      line += ',';
-      append_number(line, e.error_px.y());
-      out << line << "\n";
-    }
-  }
-}
-
 // The CLI option behind a CameraImuCalibrationOptions field, for the library's InvalidFitOption
 // messages (the tool's validators catch most values before the library sees them).
 std::string cli_option_name(const std::string& option_path) {
@@ -403,26 +246,12 @@ void run_calibrate(CalibrateCommandOptions o) {
                      {"imu_non_finite_skipped", imu_report.skipped_non_finite_lines.size()},
                      {"frames_read", input.frames.size()}, {"corners_read", corner_rows}};
   report["output"] = o.out_path;
-  report["options"] = options_json(options);
-  report["result"] = result_json(result);
+  report["options"] = calibration_options_json(options);
+  report["result"] = calibration_result_json(result);
   OutputSet outputs;
   io::write_kalibr_camchain_imucam(outputs.add(o.out_path), calibrated_chain, calibrations);
   if (o.report_json_path) outputs.add(*o.report_json_path) << report.dump(2) << "\n";
-  if (o.plot_dir) {
-    const std::filesystem::path dir(*o.plot_dir);
-    create_output_directory(dir, "--plot: ");
-    OutputSet tables;
-    write_corner_table(tables.add(dir / "calibration_corners.csv"), result);
-    json plot = report;
-    for (std::size_t c = 0; c < chain.cameras.size(); ++c) {
-      plot["result"]["cameras"][c]["resolution"] = {chain.cameras[c].intrinsics.width,
-                                                    chain.cameras[c].intrinsics.height};
-      plot["result"]["cameras"][c]["pixel_sigma_px"] = options.pixel_sigma_px;
-    }
-    tables.add(dir / "calibration_report.json") << plot.dump(2) << "\n";
-    tables.commit();
-    run_plot_script(dir, kCalibrationPlotScript);
-  }
+  if (o.plot_dir) write_calibration_plots(*o.plot_dir, report, result, options.pixel_sigma_px);
   outputs.commit();
   if (o.quiet) return;
   std::ostringstream text;

@@ -13,6 +13,7 @@
 #include "liespline/io/spline_io.hpp"
 #include "number_checks.hpp"
 #include "output_set.hpp"
+#include "usage_error.hpp"
 
 namespace liespline::cli {
 namespace {
@@ -54,6 +55,15 @@ nlohmann::json truth_json(const CalibrationRecording& recording, const std::stri
 }
 
 }  // namespace
+
+void check_recording_duration(double duration_s, const std::string& option, const std::string& mode) {
+  const double margin_s = ns_to_seconds(simulation::CalibrationSimulationOptions{}.frame_margin_ns);
+  if (duration_s < 2.0 * margin_s) {
+    throw_usage_error(option + ": " + shortest(duration_s) + " is invalid with " + mode + "; it must be at least " +
+                      shortest(2.0 * margin_s) + " s (no exposures in the first and last " + shortest(margin_s) +
+                      " s)");
+  }
+}
 
 std::vector<simulation::SimulatedCamera> recording_cameras(const io::KalibrCamchain& chain,
                                                            const std::string& source) {

@@ -40,6 +40,10 @@ struct CalibrationRecording {
   simulation::SimulatedCalibration<SplitSpline<4>> simulated;
 };
 
+/// A usage error (exit status 2) naming `option` when `duration_s` leaves no exposures: "--duration:
+/// 0.1 is invalid with <mode>; it must be at least 0.2 s (no exposures in the first and last 0.1 s)".
+void check_recording_duration(double duration_s, const std::string& option, const std::string& mode);
+
 /// The cameras of the recording: each camera's intrinsics from the chain; T_cam_imu and
 /// timeshift_cam_imu from the chain where given, else those of tum_vi_like_rig()'s camera of the
 /// same index (cameras 0 and 1); a later camera needs its T_cam_imu in the file (InvalidArgument

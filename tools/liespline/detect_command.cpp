@@ -1,12 +1,10 @@
 // `liespline detect`: the AprilGrid corners of every image of an ASL recording's cameras
 // (mav0/camN/data.csv), written as the corner file `liespline calibrate --corners` reads.
 //
-// The images are detected in parallel, one AprilGridDetector per thread (a detector is not
-// thread-safe, and its decoding table is worth building once per thread, not once per image);
-// each result goes to the image's own slot, so the file is the same for any thread count. An
-// error in an image stops the run at the first failing image in listing order (the images before
-// it are still detected, those after it are skipped), so the message does not depend on the
-// threads either.
+// The images are detected in parallel (image_detection.hpp: one AprilGridDetector per thread,
+// the file the same for any thread count). An error in an image stops the run at the first
+// failing image in listing order (the images before it are still detected, those after it are
+// skipped), so the message does not depend on the threads either.
 
 #include <unistd.h>
 
@@ -36,7 +34,7 @@
 #include "output_file.hpp"
 #include "output_paths.hpp"
 #include "output_set.hpp"
-#include "parallel_jobs.hpp"
+#include "image_detection.hpp"
 #include "subcommands.hpp"
 
 namespace liespline::cli {
@@ -55,12 +53,6 @@ struct DetectionJob {
   std::size_t image = 0;
 };
 
-/// What is counted per camera for the summary.
-struct CameraTally {
-  int images = 0, accepted = 0, too_few_tags = 0, inconsistent = 0;
-  long long corners = 0, tags_outside_grid = 0, tags_seen_twice = 0;
-};
-
 /// Detects every job's image with `threads` detectors, the results in job order. With a camchain,
 /// camera c's images must have its resolution and its intrinsics serve the homography check.
 std::vector<vision::AprilGridDetection> detect_all(const std::vector<vision::AslCamera>& cameras,
@@ -68,41 +60,26 @@ std::vector<vision::AprilGridDetection> detect_all(const std::vector<vision::Asl
                                                    const calibration::CalibrationTarget& target,
                                                    const std::optional<io::KalibrCamchain>& chain, int threads,
                                                    bool show_progress) {
-  std::vector<vision::AprilGridDetection> results(jobs.size());
-  // (jobs is never empty: every camera lists an image)
-  std::vector<vision::AprilGridDetector> detectors;
-  for (int k = 0; k < std::min<int>(threads, static_cast<int>(jobs.size())); ++k) detectors.emplace_back(target);
-  run_parallel_jobs(
-      jobs.size(), threads,
-      [&](std::size_t j, int worker) {
-        const vision::AslCamera& camera = cameras[jobs[j].camera];
-        const std::size_t i = jobs[j].image;
-        const vision::GrayImage image = vision::read_gray_image(camera.images[i].path, "listed at " + camera.listed_at(i));
-        vision::AprilGridDetector& detector = detectors[std::size_t(worker)];
-        if (chain) {
-          const CameraIntrinsics& intrinsics = chain->cameras[jobs[j].camera].intrinsics;
-          if (image.width != intrinsics.width || image.height != intrinsics.height) {
-            throw io::FormatError("image '" + camera.images[i].path.string() + "' (listed at " + camera.listed_at(i) +
-                                  ") is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                  " pixels; cam" + std::to_string(jobs[j].camera) + "'s resolution in --cams is " +
-                                  std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
-          }
-          results[j] = detector.detect(image, intrinsics);
-        } else {
-          results[j] = detector.detect(image);
-        }
-      },
-      show_progress ? "detect" : nullptr);
-  return results;
-}
-
-std::string summary_line(const std::string& name, const CameraTally& t) {
-  std::ostringstream out;
-  out << name << ": " << t.images << " images, " << t.accepted << " frames accepted, "
-      << t.too_few_tags + t.inconsistent << " rejected (" << t.too_few_tags << " too few tags, " << t.inconsistent
-      << " inconsistent geometry), " << t.corners << " corners; tags ignored: " << t.tags_outside_grid
-      << " outside the grid, " << t.tags_seen_twice << " seen twice\n";
-  return out.str();
+  const auto read = [&](std::size_t j) {
+    const vision::AslCamera& camera = cameras[jobs[j].camera];
+    const std::size_t i = jobs[j].image;
+    vision::GrayImage image = vision::read_gray_image(camera.images[i].path, "listed at " + camera.listed_at(i));
+    if (chain) {
+      const CameraIntrinsics& intrinsics = chain->cameras[jobs[j].camera].intrinsics;
+      if (image.width != intrinsics.width || image.height != intrinsics.height) {
+        throw io::FormatError("image '" + camera.images[i].path.string() + "' (listed at " + camera.listed_at(i) +
+                              ") is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                              " pixels; cam" + std::to_string(jobs[j].camera) + "'s resolution in --cams is " +
+                              std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
+      }
+    }
+    return image;
+  };
+  const auto intrinsics = [&](std::size_t j) -> std::optional<CameraIntrinsics> {
+    if (!chain) return std::nullopt;
+    return chain->cameras[jobs[j].camera].intrinsics;
+  };
+  return detect_images(jobs.size(), target, threads, read, intrinsics, show_progress ? "detect" : nullptr);
 }
 
 void run_detect(const DetectCommandOptions& o) {
@@ -123,24 +100,11 @@ void run_detect(const DetectCommandOptions& o) {
   const std::vector<vision::AprilGridDetection> results = detect_all(cameras, jobs, target, chain, o.threads, show_progress);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::vector<CameraTally> tallies(cameras.size());
-  std::vector<io::CornerFrame> frames;
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const vision::AprilGridDetection& d = results[j];
-    CameraTally& t = tallies[jobs[j].camera];
-    ++t.images;
-    t.tags_outside_grid += d.tags_outside_grid;
-    t.tags_seen_twice += d.tags_seen_twice;
-    switch (d.rejection) {
-      case vision::FrameRejection::kNone:
-        ++t.accepted;
-        t.corners += static_cast<long long>(d.corners.size());
-        frames.push_back(d.corner_frame(cameras[jobs[j].camera].images[jobs[j].image].t_ns, static_cast<int>(jobs[j].camera)));
-        break;
-      case vision::FrameRejection::kTooFewTags: ++t.too_few_tags; break;
-      case vision::FrameRejection::kInconsistentGeometry: ++t.inconsistent; break;
-    }
-  }
+  std::vector<ImageSource> sources;
+  for (const DetectionJob& job : jobs) sources.push_back({job.camera, cameras[job.camera].images[job.image].t_ns});
+  const DetectionSummary detected = summarise_detections(results, sources, cameras.size());
+  const std::vector<CameraTally>& tallies = detected.cameras;
+  const std::vector<io::CornerFrame>& frames = detected.frames;  // by (time, camera), the file's order
   std::string summary;
   for (std::size_t c = 0; c < cameras.size(); ++c) summary += summary_line("cam" + std::to_string(c), tallies[c]);
   if (frames.empty()) {
@@ -154,10 +118,6 @@ void run_detect(const DetectCommandOptions& o) {
                    tallies[c].images);
     }
   }
-  // The file's order: by (time, camera); the jobs are by camera, then time.
-  std::stable_sort(frames.begin(), frames.end(), [](const io::CornerFrame& a, const io::CornerFrame& b) {
-    return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.camera < b.camera;
-  });
   OutputSet outputs;
   io::write_corner_observations(outputs.add(o.out_path), frames);
   outputs.commit();

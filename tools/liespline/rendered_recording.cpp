@@ -27,14 +27,38 @@ void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   if (!out) throw io::FileError("cannot write '" + path.string() + "'");
 }
 
-/// One image to render: camera c at the IMU time of an exposure.
-struct Exposure {
-  int camera;
-  TimeNs t_imu_ns;
-  TimeNs stamp_ns;  ///< the camera's clock: t_imu − τ_c
-};
-
 }  // namespace
+
+std::vector<Exposure> recording_exposures(const CalibrationRecording& recording) {
+  const auto& simulated = recording.simulated;
+  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
+    if (simulated.cameras[c].line_delay_s != 0.0) {
+      throw InvalidArgument("--render: camera " + std::to_string(c) +
+                            " has a rolling shutter (line delay); the renderer draws global-shutter images only");
+    }
+  }
+  std::vector<Exposure> exposures;
+  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
+    for (const TimeNs t : simulated.exposure_times_ns) {
+      exposures.push_back({int(c), t, t - simulated.cameras[c].time_offset_ns});
+    }
+  }
+  return exposures;
+}
+
+vision::GrayImage render_exposure(const CalibrationRecording& recording, const std::vector<Exposure>& exposures,
+                                  std::size_t k, const RenderSettings& settings) {
+  const Exposure& e = exposures[k];
+  const simulation::SimulatedCamera& camera = recording.simulated.cameras[std::size_t(e.camera)];
+  const PoseKinematics<double> pose = pose_kinematics<kValue>(recording.simulated.trajectory, e.t_imu_ns);
+  const SE3d T_c_t = camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
+  vision::AprilGridRenderOptions options;
+  options.supersampling = settings.supersampling;
+  options.noise_sigma = settings.noise_sigma;
+  // One noise stream per image, from the recording's seed: the same images for any thread count.
+  options.noise_seed = recording.options.seed * 1'000'003u + k;
+  return vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t, options);
+}
 
 void check_rendered_folder(const fs::path& directory) {
   std::error_code error;
@@ -68,19 +92,8 @@ void StagedImageFolder::commit() {
 StagedImageFolder render_recording_images(const CalibrationRecording& recording, const fs::path& directory,
                                           const RenderSettings& settings, bool show_progress) {
   const auto& simulated = recording.simulated;
-  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
-    if (simulated.cameras[c].line_delay_s != 0.0) {
-      throw InvalidArgument("--render: camera " + std::to_string(c) +
-                            " has a rolling shutter (line delay); the renderer draws global-shutter images only");
-    }
-  }
+  const std::vector<Exposure> exposures = recording_exposures(recording);
   check_rendered_folder(directory);
-  std::vector<Exposure> exposures;
-  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
-    for (const TimeNs t : simulated.exposure_times_ns) {
-      exposures.push_back({int(c), t, t - simulated.cameras[c].time_offset_ns});
-    }
-  }
   create_output_directory(directory);
   const fs::path staging_path = directory / (".mav0.partial-" + std::to_string(::getpid()));
   std::error_code ignored;
@@ -106,17 +119,8 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
       exposures.size(), settings.threads,
       [&](std::size_t k, int) {
         const Exposure& e = exposures[k];
-        const simulation::SimulatedCamera& camera = simulated.cameras[std::size_t(e.camera)];
-        const PoseKinematics<double> pose = pose_kinematics<kValue>(simulated.trajectory, e.t_imu_ns);
-        const SE3d T_c_t = camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
-        vision::AprilGridRenderOptions options;
-        options.supersampling = settings.supersampling;
-        options.noise_sigma = settings.noise_sigma;
-        // One noise stream per image, from the recording's seed: the same images for any thread count.
-        options.noise_seed = recording.options.seed * 1'000'003u + k;
-        const vision::GrayImage image = vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t, options);
         write_bytes(staging_path / ("cam" + std::to_string(e.camera)) / "data" / (std::to_string(e.stamp_ns) + ".png"),
-                    vision::encode_png(image));
+                    vision::encode_png(render_exposure(recording, exposures, k, settings)));
       },
       show_progress ? "render" : nullptr);
   return staging;

@@ -15,8 +15,10 @@
 #include <filesystem>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "calibration_recording.hpp"
+#include "liespline/vision/gray_image.hpp"
 
 namespace liespline::cli {
 
@@ -25,6 +27,22 @@ struct RenderSettings {
   int supersampling = 4;     ///< S × S samples per edge pixel
   int threads = int(std::max(1u, std::thread::hardware_concurrency()));  ///< images rendered at once, >= 1
 };
+
+/// One image of the recording: camera `camera` at the IMU time of an exposure.
+struct Exposure {
+  int camera;
+  TimeNs t_imu_ns;
+  TimeNs stamp_ns;  ///< the camera's clock: t_imu − τ_c
+};
+
+/// Every camera's exposures, camera after camera, each in time order (the images' index k).
+/// InvalidArgument for a camera with a rolling shutter (the renderer draws global shutters only).
+std::vector<Exposure> recording_exposures(const CalibrationRecording& recording);
+
+/// Image k of recording_exposures: the target seen from the true pose, with the image's own noise
+/// stream (from the recording's seed and k), so the same image for any thread count.
+vision::GrayImage render_exposure(const CalibrationRecording& recording, const std::vector<Exposure>& exposures,
+                                  std::size_t k, const RenderSettings& settings);
 
 /// `directory`/mav0 must not exist yet (io::FileError naming it otherwise), so that a rerun never
 /// mixes two recordings' images.

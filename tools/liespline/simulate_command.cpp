@@ -53,12 +53,7 @@ struct SimulateOptions {
 
 void run_simulate_calibration(const SimulateOptions& options) {
   // The simulator leaves the first and last frame margin of the trajectory without exposures.
-  const double margin_s = ns_to_seconds(simulation::CalibrationSimulationOptions{}.frame_margin_ns);
-  if (options.duration_s < 2.0 * margin_s) {
-    throw_usage_error("--duration: " + shortest(options.duration_s) +
-                      " is invalid with --calibration; it must be at least " + shortest(2.0 * margin_s) +
-                      " s (no exposures in the first and last " + shortest(margin_s) + " s)");
-  }
+  check_recording_duration(options.duration_s, "--duration", "--calibration");
   const calibration::CalibrationTarget target = recording_target(options.target_path);
   check_output_paths(calibration_recording_output_paths("--out-dir", options.out_dir, target.type()));
   if (options.render) {
