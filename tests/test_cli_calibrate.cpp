@@ -455,6 +455,7 @@ TEST_F(CliCalibrate, HelpShowsTheLibrarysDefaults) {
   EXPECT_EQ(shown_number(help, "--min-frames"), defaults.min_frames);
   EXPECT_EQ(shown_default(help, "--covariance"), on_off(defaults.compute_covariance));
   EXPECT_EQ(shown_default(help, "--estimate-intrinsics"), on_off(defaults.estimate_intrinsics));
+  EXPECT_EQ(shown_default(help, "--jacobians"), to_name(defaults.jacobians));
   EXPECT_EQ(shown_number(help, "--threads"), defaults.threads);
   EXPECT_EQ(shown_number(help, "--max-iterations"), defaults.max_iterations);
   EXPECT_NE(help.find("--no-huber"), std::string::npos);

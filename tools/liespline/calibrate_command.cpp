@@ -151,7 +151,8 @@ std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibra
         << s.normalised_robust_scale.y() << " " << s.normalised_robust_scale.z() << ", beyond " << kOutlierSigmas
         << " sigma " << 100.0 * s.outlier_fraction << "%\n";
   }
-  out << "solver: " << r.iterations << " iterations in " << r.solves << " solve(s), "
+  out << "solver: " << to_name(o.calibration.jacobians) << " Jacobians, " << r.iterations << " iterations in "
+      << r.solves << " solve(s), "
       << (r.converged ? "converged" : "not converged") << " (" << r.termination << ")\n"
       << "cost: initial " << r.initial_cost << ", final " << r.final_cost << "\n"
       << "time [s]: initialisation " << fixed(r.initialisation_time_s, 3) << ", solve " << fixed(r.solve_time_s, 3)
@@ -163,12 +164,13 @@ std::string text_report(const CalibrateCommandOptions& o, const CameraImuCalibra
 // The CLI option behind a CameraImuCalibrationOptions field, for the library's InvalidFitOption
 // messages (the tool's validators catch most values before the library sees them).
 std::string cli_option_name(const std::string& option_path) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 11> kOptions = {{
+  static const std::array<std::pair<std::string_view, std::string_view>, 12> kOptions = {{
       {"model", "--model"},
       {"knot_spacing_ns", "--knot-spacing"},
       {"bias_model", "--bias-model"},
       {"bias_knot_spacing_ns", "--bias-knot-spacing"},
       {"estimate_intrinsics", "--estimate-intrinsics"},
+      {"jacobians", "--jacobians"},
       {"pixel_sigma_px", "--pixel-sigma"},
       {"huber_scale", "--huber-scale"},
       {"min_frames", "--min-frames"},
@@ -340,6 +342,10 @@ void add_calibrate_command(CLI::App& app) {
   add_switch(cal, "--estimate-intrinsics", o->calibration.estimate_intrinsics,
              "estimate every camera's intrinsics and distortion too, from the --cams values (written to --out "
              "with their sigma in the report); the target must be seen at varied distances and angles");
+  add_choice_option(cal, o->calibration.jacobians,
+                    "how the solver gets the Jacobians: analytic (one block per camera frame and per IMU knot "
+                    "interval), or autodiff (ceres::Jet through the same residuals, one block per frame and per IMU "
+                    "sample: the same solution, several times slower; the reference of demo --calibration's speed-up)");
   add_switch(cal, "--covariance", o->calibration.compute_covariance,
              "the posterior sigma of T_cam_imu, timeshift_cam_imu and estimated intrinsics (ceres::Covariance)");
   cal->add_option("--threads", o->calibration.threads, "Ceres threads")
