@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -153,6 +155,131 @@ TEST_F(Demo, BadOptionsAndAMissingPlotter) {
   const std::string err = read_text(dir_ / "err");
   EXPECT_NE(err.find("cannot draw the figures: cannot run /nonexistent/python3"), std::string::npos) << err;
   EXPECT_NE(err.find("python3-matplotlib"), std::string::npos) << err;
+}
+
+// ---- demo --calibration ----
+
+// Release only: under the sanitizers at -O0 (LIESPLINE_SHORT_FITS) rendering, detection and above
+// all the autodiff calibration of even a few seconds take many minutes (test_camera_imu_calibration
+// and test_cli_simulate_render cover the pieces there).
+#ifdef LIESPLINE_SHORT_FITS
+constexpr bool kCalibrationRuns = false;
+#else
+constexpr bool kCalibrationRuns = true;
+#endif
+constexpr const char* kSkipCalibration = "demo --calibration's run: in the Release suite only (LIESPLINE_SHORT_FITS)";
+
+/// δ per tangent component against 3σ, and τ_c, from the JSON's errors and σ.
+void expect_within_three_sigma(const nlohmann::json& camera) {
+  const nlohmann::json& e = camera["error"];
+  ASSERT_TRUE(e["sigma"].is_object()) << camera.dump(2);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(std::abs(e["translation_error_m"][i].get<double>()), 3.0 * e["sigma"]["translation_m"][i].get<double>()) << i;
+    EXPECT_LE(std::abs(e["rotation_error_rad"][i].get<double>()), 3.0 * e["sigma"]["rotation_rad"][i].get<double>()) << i;
+  }
+  EXPECT_LE(std::abs(e["time_offset_error_ms"].get<double>()), 3.0 * e["time_offset_sigma_ms"].get<double>());
+  // Not vacuous: an estimate from noisy corners, not the truth copied.
+  EXPECT_GT(e["translation_error_mm"].get<double>(), 0.0);
+  // The σ of a few seconds of stereo corners: below a millimetre, a tenth of a degree, a millisecond.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(e["sigma"]["translation_m"][i].get<double>(), 1e-3) << i;
+    EXPECT_LT(e["sigma"]["rotation_rad"][i].get<double>(), 0.1 * std::numbers::pi / 180.0) << i;
+  }
+  EXPECT_LT(e["time_offset_sigma_ms"].get<double>(), 1.0);
+}
+
+TEST_F(Demo, CalibrationRecoversTheTruthWithinThreeSigma) {
+  if (!kCalibrationRuns) GTEST_SKIP() << kSkipCalibration;
+  const ToolRun r = run("demo --calibration --json --duration 4 --seed 2");
+  ASSERT_EQ(r.status, 0) << r.err << "\n" << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["recovered"].get<bool>()) << j["failures"].dump();
+  EXPECT_TRUE(j["failures"].empty());
+  EXPECT_EQ(j["recording"]["cameras"], 2);
+  EXPECT_EQ(j["recording"]["camera_model"], "ds");
+  // Every exposure of both cameras rendered and detected.
+  const std::size_t images = 2 * j["recording"]["exposures"].get<std::size_t>();
+  EXPECT_EQ(j["render"]["images"], images);
+  EXPECT_EQ(j["detection"]["images"], images);
+  EXPECT_GT(j["detection"]["frames_per_s"].get<double>(), 0.0);
+  // The detector against the exact projections (docs/detection.md: ~0.08 px RMS, no wrong ids).
+  EXPECT_EQ(j["detection"]["wrong_ids"], 0);
+  EXPECT_GT(j["detection"]["rms_px"].get<double>(), 0.0);
+  EXPECT_LT(j["detection"]["rms_px"].get<double>(), 0.2);
+  EXPECT_GT(j["detection"]["corners_compared"].get<double>(), 0.8 * j["detection"]["corners_expected"].get<double>());
+  const auto& cameras = j["calibration"]["cameras"];
+  ASSERT_EQ(cameras.size(), 2u);
+  for (const auto& camera : cameras) {
+    SCOPED_TRACE(camera["camera"].get<std::string>());
+    expect_within_three_sigma(camera);
+    EXPECT_GT(camera["corners"].get<int>(), 1000);
+    EXPECT_LT(camera["reprojection_rms_px"].get<double>(), 0.2);
+  }
+  for (const char* solve : {"analytic", "autodiff"}) {
+    SCOPED_TRACE(solve);
+    EXPECT_TRUE(j[solve]["converged"].get<bool>());
+    EXPECT_GT(j[solve]["solve_time_s"].get<double>(), 0.0);
+  }
+  EXPECT_NEAR(j["autodiff"]["iterations"].get<int>(), j["analytic"]["iterations"].get<int>(), 3);
+  EXPECT_TRUE(j["same_calibration"].get<bool>());
+  EXPECT_LT(j["difference_sigmas"].get<double>(), 0.01);
+  // The speed-up is measured, not asserted beyond its direction: analytic Jacobians are faster.
+  EXPECT_GT(j["speed_up"].get<double>(), 1.0);
+  EXPECT_TRUE(j["analytic"]["warnings"].empty()) << j["analytic"]["warnings"].dump();
+  EXPECT_TRUE(j["autodiff"]["warnings"].empty()) << j["autodiff"]["warnings"].dump();
+}
+
+TEST_F(Demo, CalibrationTextReportHasEveryItemAndItsFigures) {
+  if (!kCalibrationRuns) GTEST_SKIP() << kSkipCalibration;
+  const bool plots = matplotlib_available();
+  const fs::path dir = dir_ / "figures";
+  const ToolRun r = run("demo --calibration --duration 3 --threads 1" + (plots ? " --plot " + quoted(dir) : std::string()));
+  ASSERT_EQ(r.status, 0) << r.err << "\n" << r.out;
+  for (const std::string& item : std::vector<std::string>{
+           "liespline demo --calibration: 2 cameras (ds, 512x512)", "3.0 s, seed 1", "render:", "frames/s, 1 threads",
+           "detect:", "cam0: ", "cam1: ", "corners against the exact projections: RMS", "wrong ids",
+           "translation [mm]  true", "rotation [deg]", "tau_c [ms]", "reprojection RMS", "analytic     autodiff",
+           "solve time [s]", "Jacobian evaluation", "iterations", "speed-up of the analytic Jacobians over autodiff",
+           "same calibration: yes", "recovered the truth", "total run time"}) {
+    EXPECT_NE(r.out.find(item), std::string::npos) << "lacks: " << item << "\n" << r.out;
+  }
+  if (!plots) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib: the figures are not checked";
+  EXPECT_NE(r.out.find("figures: " + dir.string()), std::string::npos) << r.out;
+  for (const std::string name : {"reprojection_time.png", "reprojection_image.png", "imu.png"}) {
+    const std::string png = read_text(dir / name);
+    ASSERT_GT(png.size(), 20'000u) << name;
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+  }
+  EXPECT_GT(read_text(dir / "calibration_corners.csv").size(), 1000u);
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir / "calibration_report.json"))["options"]["jacobians"], "analytic");
+}
+
+TEST_F(Demo, CalibrationOptionsAreChecked) {
+  const auto expect_rejected = [&](const std::string& args, const std::string& fragment) {
+    const ToolRun r = run("demo --calibration " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << args << "\nstderr: " << r.err << "\nlacks: " << fragment;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  };
+  expect_rejected("--duration 0.1", "--duration: 0.1 is invalid with --calibration; it must be at least 0.2 s");
+  expect_rejected("--duration 0", "--duration: 0 is invalid");
+  expect_rejected("--threads 0", "--threads: 0 is invalid");
+  // The fit demo's options have no meaning here.
+  for (const char* fit_only : {"--trajectory drone", "--knot-spacing 0.05", "--pose-rate 50", "--position-sigma 0.01"}) {
+    expect_rejected(fit_only, "excludes");
+  }
+  // --plot is checked before anything runs (a file is no directory).
+  const fs::path file = dir_ / "a-file";
+  std::ofstream(file) << "x";
+  const ToolRun r = run("demo --calibration --plot " + quoted(file));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("--plot: cannot write '" + file.string() + "': it is not a directory"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const ToolRun help = run("demo --help");
+  ASSERT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--calibration"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("With --calibration:"), std::string::npos) << help.out;
 }
 
 }  // namespace

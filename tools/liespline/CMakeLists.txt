@@ -27,6 +27,7 @@ add_executable(liespline
   rendered_recording.cpp
   image_detection.cpp
   calibration_report.cpp
+  calibration_demo.cpp
   plot_script.cpp
   output_file.cpp
   output_paths.cpp

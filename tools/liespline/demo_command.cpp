@@ -1,10 +1,10 @@
 // `liespline demo`: the main job on an embedded default, no input files. Simulates a realistic
 // motion with an IMU and motion capture, fits it twice — analytic Jacobians (one residual block per
 // sensor and knot interval) and ceres::Jet autodiff (one block per measurement) — and reports accuracy against the simulated truth, the
-// estimated biases, and the solve times with their ratio. --plot DIR draws figures.
+// estimated biases, and the solve times with their ratio. --plot DIR draws figures. With
+// --calibration the camera–IMU calibration instead (calibration_demo.hpp).
 
-#include <unistd.h>
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +16,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +27,8 @@
 #include "liespline/io/text_parsing.hpp"
 #include "liespline/optimisation/fit_choice_names.hpp"
 #include "liespline/optimisation/trajectory_fitter.hpp"
+#include "calibration_demo.hpp"
+#include "demo_stages.hpp"
 #include "output_paths.hpp"
 #include "output_set.hpp"
 #include "plot_script.hpp"
@@ -34,6 +37,7 @@
 #include "number_checks.hpp"
 #include "subcommands.hpp"
 #include "vector_option.hpp"
+#include "vector_text.hpp"
 
 namespace liespline::cli {
 namespace {
@@ -41,25 +45,24 @@ namespace {
 constexpr int kDemoOrder = 4;  // the fitted model: split R3xSO3, cubic
 using FittedSpline = SplitSpline<kDemoOrder>;
 
+constexpr double kFitDemoDurationS = 60.0;
+
 struct DemoOptions {
+  bool calibration = false;  ///< demo --calibration (calibration_demo.hpp) instead of the fit
   std::string trajectory = "handheld";
-  double duration_s = 60.0;
+  std::optional<double> duration_s;  ///< default kFitDemoDurationS, with --calibration kCalibrationDemoDurationS
   std::uint64_t seed = 1;
   double knot_spacing_s = 0.1;
   std::optional<double> truth_knot_spacing_s;  ///< default: knot_spacing_s
   double pose_rate_hz = 100.0;
   double position_sigma_m = 1e-3;
   double rotation_sigma_rad = 1e-3;
-  int threads = 1;
+  std::optional<int> threads;  ///< default 1, with --calibration the hardware's threads
   std::optional<std::string> plot_dir;
   bool json = false;
 };
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using Clock = DemoStages::Clock;
 
 /// One fit and how it compares with the truth.
 struct DemoFit {
@@ -92,10 +95,6 @@ Eigen::Vector3d mean_bias(const std::vector<simulation::ImuBiasSample>& biases, 
 
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
-std::string vector_text(const Eigen::Vector3d& v, int decimals) {
-  return "(" + fixed(v.x(), decimals) + ", " + fixed(v.y(), decimals) + ", " + fixed(v.z(), decimals) + ")";
 }
 
 nlohmann::ordered_json json_vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -172,11 +171,7 @@ void write_plot_data(const std::filesystem::path& dir, const Scenario& scenario,
 // ---- the demo ----
 
 void run_demo(const DemoOptions& o) {
-  const Clock::time_point start = Clock::now();
-  const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  const auto stage = [&](const std::string& what) {
-    if (terminal) std::fprintf(stderr, "[%5.1f s] %s\n", seconds_since(start), what.c_str());
-  };
+  const DemoStages stage;
 
   if (o.plot_dir) check_output_paths(plot_output_paths(*o.plot_dir));
   for (const auto& [sigma, name] : {std::pair{o.position_sigma_m, "--position-sigma"},
@@ -189,7 +184,7 @@ void run_demo(const DemoOptions& o) {
   ScenarioSettings settings;
   settings.reference.motion =
       o.trajectory == "drone" ? simulation::ReferenceMotion::kDrone : simulation::ReferenceMotion::kHandheld;
-  settings.reference.duration_s = o.duration_s;
+  settings.reference.duration_s = o.duration_s.value_or(kFitDemoDurationS);
   // The fitted spacing is checked first: it is also the truth's default, and an error should name
   // the option the user gave.
   const TimeNs knot_spacing_ns = seconds_option_to_ns(o.knot_spacing_s, "--knot-spacing");
@@ -209,7 +204,7 @@ void run_demo(const DemoOptions& o) {
   options.knot_spacing_ns = knot_spacing_ns;
   options.pose_noise = {o.position_sigma_m, o.rotation_sigma_rad};
   options.estimate_noise = false;  // the simulated noise is known; the demo times one fit of each kind
-  options.threads = o.threads;
+  options.threads = o.threads.value_or(1);
   ImuFitOptions imu;
   imu.noise = scenario.imu_noise;
   options.imu = imu;
@@ -224,7 +219,7 @@ void run_demo(const DemoOptions& o) {
     fit.name = to_name(mode);
     const Clock::time_point fit_start = Clock::now();
     fit.result = fit_trajectory(input, options);
-    fit.fit_time_s = seconds_since(fit_start);
+    fit.fit_time_s = DemoStages::seconds_since(fit_start);
     fits.push_back(std::move(fit));
   }
   std::vector<TimeNs> grid;  // the IMU times, 200 Hz by default
@@ -250,7 +245,7 @@ void run_demo(const DemoOptions& o) {
     write_plot_data(*o.plot_dir, scenario, splines[0], truth, ours, options.pose_noise);
     run_plot_script(*o.plot_dir);
   }
-  const double total_s = seconds_since(start);
+  const double total_s = stage.elapsed();
   const double sqrt_rate = std::sqrt(scenario.imu_noise.rate_hz);
   const double gyro_sigma = scenario.imu_noise.gyroscope_noise_density * sqrt_rate;
   const double accel_sigma = scenario.imu_noise.accelerometer_noise_density * sqrt_rate;
@@ -361,48 +356,75 @@ void add_demo_command(CLI::App& app) {
   CLI::App* demo = app.add_subcommand(
       "demo",
       "The main job, no input files: simulate a motion with IMU and motion capture, fit it with analytic "
-      "Jacobians and with automatic differentiation, report accuracy, biases and the speed-up");
-  demo->add_option("--trajectory", o->trajectory,
-                   "simulated motion: handheld (walking a loop in a motion-capture room) or drone (figure of eight)")
-      ->check(CLI::IsMember({"handheld", "drone"}))
-      ->capture_default_str();
-  demo->add_option("--duration", o->duration_s, "length of the simulated run [s]")
-      ->check(positive_number(simulation::kMaxReferenceDurationS))
-      ->capture_default_str();
+      "Jacobians and with automatic differentiation, report accuracy, biases and the speed-up; or "
+      "(--calibration) render, detect and calibrate a stereo camera-IMU recording the same two ways");
+  CLI::Option* calibration = demo->add_flag(
+      "--calibration", o->calibration,
+      "the camera-IMU calibration instead: simulate a stereo recording (TUM-VI-like double-sphere 512x512 "
+      "cameras, IMU at 200 Hz), render its images, detect the AprilGrid, calibrate with analytic Jacobians and "
+      "with autodiff; prints truth vs estimate with the posterior sigma and the speed-up; exit status 1 when "
+      "the truth is not recovered (see below)");
+  CLI::Option* trajectory =
+      demo->add_option("--trajectory", o->trajectory,
+                       "simulated motion: handheld (walking a loop in a motion-capture room) or drone (figure of eight)")
+          ->check(CLI::IsMember({"handheld", "drone"}))
+          ->capture_default_str();
+  demo->add_option("--duration", o->duration_s,
+                   "length of the simulated run [s] (default: " + shortest(kFitDemoDurationS) + "; with --calibration " +
+                       shortest(kCalibrationDemoDurationS) + ")")
+      ->check(positive_number(simulation::kMaxReferenceDurationS));
   demo->add_option("--seed", o->seed, "seed of the motion and of every noise stream")
       ->check(integer_in(0, std::numeric_limits<long long>::max()))
       ->capture_default_str();
-  demo->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing of the fitted spline [s]")
-      ->check(seconds_duration())
-      ->capture_default_str();
-  demo->add_option("--truth-knot-spacing", o->truth_knot_spacing_s,
-                   "knot spacing of the ground-truth spline [s] (default: --knot-spacing, so the truth lies in the "
-                   "fitted model and the errors measure the noise alone)")
-      ->check(seconds_duration());
-  demo->add_option("--pose-rate", o->pose_rate_hz, "motion-capture rate [Hz]")
-      ->check(positive_number(simulation::kMaxSampleRateHz))
-      ->capture_default_str();
-  demo->add_option("--position-sigma", o->position_sigma_m, "motion-capture position noise per axis [m]")
-      ->check(positive_number())
-      ->capture_default_str();
-  demo->add_option("--rotation-sigma", o->rotation_sigma_rad, "motion-capture rotation noise per axis [rad]")
-      ->check(positive_number())
-      ->capture_default_str();
-  demo->add_option("--threads", o->threads, "Ceres threads (both fits)")
-      ->check(integer_in(1, 1024))
-      ->capture_default_str();
+  CLI::Option* knot_spacing = demo->add_option("--knot-spacing", o->knot_spacing_s, "knot spacing of the fitted spline [s]")
+                                  ->check(seconds_duration())
+                                  ->capture_default_str();
+  CLI::Option* truth_knot_spacing =
+      demo->add_option("--truth-knot-spacing", o->truth_knot_spacing_s,
+                       "knot spacing of the ground-truth spline [s] (default: --knot-spacing, so the truth lies in the "
+                       "fitted model and the errors measure the noise alone)")
+          ->check(seconds_duration());
+  CLI::Option* pose_rate = demo->add_option("--pose-rate", o->pose_rate_hz, "motion-capture rate [Hz]")
+                               ->check(positive_number(simulation::kMaxSampleRateHz))
+                               ->capture_default_str();
+  CLI::Option* position_sigma =
+      demo->add_option("--position-sigma", o->position_sigma_m, "motion-capture position noise per axis [m]")
+          ->check(positive_number())
+          ->capture_default_str();
+  CLI::Option* rotation_sigma =
+      demo->add_option("--rotation-sigma", o->rotation_sigma_rad, "motion-capture rotation noise per axis [rad]")
+          ->check(positive_number())
+          ->capture_default_str();
+  for (CLI::Option* fit_only : {trajectory, knot_spacing, truth_knot_spacing, pose_rate, position_sigma, rotation_sigma}) {
+    calibration->excludes(fit_only);
+  }
+  demo->add_option("--threads", o->threads,
+                   "Ceres threads of both fits (default: 1); with --calibration also the rendering and detection "
+                   "workers (default: the hardware's threads)")
+      ->check(integer_in(1, 1024));
   demo->add_option("--plot", o->plot_dir,
-                   "write PNG figures (gyroscope, accelerometer, position, residuals) and their CSV data to DIR, "
-                   "drawn by /usr/bin/python3 with matplotlib (created if needed)")
+                   "write PNG figures and their data to DIR, drawn by /usr/bin/python3 with matplotlib (created if "
+                   "needed): gyroscope, accelerometer, position, residuals; with --calibration calibrate --plot's "
+                   "(reprojection errors over time and over the image, IMU residuals and biases)")
       ->type_name("DIR");
   demo->add_flag("--json", o->json, "print the report as JSON");
   demo->footer(
-      "The IMU is the EuRoC ADIS16448 model (white noise and bias random walk from its sensor.yaml, 200 Hz,\n"
+      std::string("The IMU is the EuRoC ADIS16448 model (white noise and bias random walk from its sensor.yaml, 200 Hz,\n"
       "gravity (0, 0, -9.81) m/s^2), the motion capture adds Gaussian position and rotation noise. Both fits\n"
       "use the same problem (split R3xSO3, order 4, constant biases, gravity direction estimated) and differ\n"
       "only in how Ceres gets the Jacobians; the speed-up is the ratio of their Ceres solve times. Errors are\n"
-      "RMS over the IMU times of |p_fit - p_true| and of the angle of R_true^-1 R_fit.");
-  demo->callback([o] { run_demo(*o); });
+      "RMS over the IMU times of |p_fit - p_true| and of the angle of R_true^-1 R_fit.\n") +
+      calibration_demo_footer());
+  demo->callback([o] {
+    if (!o->calibration) return run_demo(*o);
+    CalibrationDemoOptions calibration;
+    calibration.duration_s = o->duration_s.value_or(kCalibrationDemoDurationS);
+    calibration.seed = o->seed;
+    calibration.threads = o->threads.value_or(std::max(1, int(std::thread::hardware_concurrency())));
+    calibration.plot_dir = o->plot_dir;
+    calibration.json = o->json;
+    run_calibration_demo(calibration);
+  });
 }
 
 }  // namespace liespline::cli
