@@ -152,6 +152,13 @@ json comparison_json(const CameraComparison& c) {
           {"within_3_sigma", c.within(kTruthSigmas)}};
 }
 
+/// x with two significant digits ("3.5e-08"), for differences near round-off.
+std::string two_digits(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2g", x);
+  return buffer;
+}
+
 /// "2.1 sigma" or "no sigma".
 std::string in_sigmas(const std::optional<double>& ratio) {
   return ratio ? fixed(*ratio, 2) + " sigma" : std::string("no sigma");
@@ -416,7 +423,7 @@ void run_calibration_demo(const CalibrationDemoOptions& o) {
         << fixed(analytic.covariance_time_s, 2) << " s, analytic only)\n"
         << "speed-up of the analytic Jacobians over autodiff (solve time): " << fixed(speed_up, 1) << "x\n"
         << "same calibration: " << (disagreement <= kAgreementSigmas ? "yes" : "NO") << " (largest difference "
-        << (std::isfinite(disagreement) ? fixed(disagreement, 6) : std::string("n/a")) << " sigma)\n";
+        << (std::isfinite(disagreement) ? two_digits(disagreement) : std::string("n/a")) << " sigma)\n";
     if (o.plot_dir) out << "figures: " << *o.plot_dir << "/{reprojection_time,reprojection_image,imu}.png\n";
     if (failures.empty()) {
       out << "recovered the truth: every camera within " << fixed(kTruthSigmas, 0)
