@@ -26,6 +26,9 @@ add_executable(liespline
   calibration_recording.cpp
   recording_detection.cpp
   rendered_recording.cpp
+  image_detection.cpp
+  calibration_report.cpp
+  calibration_demo.cpp
   plot_script.cpp
   output_file.cpp
   output_paths.cpp

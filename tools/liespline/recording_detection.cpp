@@ -6,22 +6,14 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
-#include <sstream>
+#include <utility>
 
 #include "liespline/io/io_errors.hpp"
 #include "liespline/io/text_parsing.hpp"
-#include "liespline/vision/aprilgrid_detector.hpp"
 #include "liespline/vision/image_file.hpp"
-#include "parallel_jobs.hpp"
 
 namespace liespline::cli {
 namespace {
-
-/// One image to detect: its camera and its place in that camera's list.
-struct DetectionJob {
-  std::size_t camera = 0;
-  std::size_t image = 0;
-};
 
 /// Bumped when the detector's output for the same images changes, so that old caches go stale.
 constexpr const char* kCacheVersion = "liespline detection cache v1";
@@ -45,13 +37,9 @@ std::string file_bytes(const std::filesystem::path& path) {
 std::vector<std::string> RecordingDetections::summary_lines() const {
   std::vector<std::string> lines;
   for (std::size_t c = 0; c < tallies.size(); ++c) {
-    const CameraDetectionTally& t = tallies[c];
-    std::ostringstream out;
-    out << "cam" << c << ": " << t.images << " images, " << t.accepted << " frames accepted, "
-        << t.too_few_tags + t.inconsistent << " rejected (" << t.too_few_tags << " too few tags, " << t.inconsistent
-        << " inconsistent geometry), " << t.corners << " corners; tags ignored: " << t.tags_outside_grid
-        << " outside the grid, " << t.tags_seen_twice << " seen twice";
-    lines.push_back(out.str());
+    std::string line = summary_line("cam" + std::to_string(c), tallies[c]);
+    if (!line.empty() && line.back() == '\n') line.pop_back();
+    lines.push_back(std::move(line));
   }
   return lines;
 }
@@ -65,62 +53,44 @@ std::vector<vision::AslCamera> read_recording_cameras(const std::filesystem::pat
 RecordingDetections detect_recording(const std::vector<vision::AslCamera>& cameras,
                                      const calibration::CalibrationTarget& target,
                                      const std::optional<io::KalibrCamchain>& chain, int threads, bool show_progress) {
-  std::vector<DetectionJob> jobs;
+  // The images by camera, then time: (camera, index in its list) and where each comes from.
+  std::vector<std::pair<std::size_t, std::size_t>> listed;
+  std::vector<ImageSource> sources;
   for (std::size_t c = 0; c < cameras.size(); ++c) {
-    for (std::size_t i = 0; i < cameras[c].images.size(); ++i) jobs.push_back({c, i});
-  }
-  RecordingDetections out;
-  out.images = jobs.size();
-  out.threads = std::min<int>(threads, static_cast<int>(jobs.size()));
-  const auto start = std::chrono::steady_clock::now();
-  std::vector<vision::AprilGridDetection> results(jobs.size());
-  std::vector<vision::AprilGridDetector> detectors;
-  for (int k = 0; k < out.threads; ++k) detectors.emplace_back(target);
-  run_parallel_jobs(
-      jobs.size(), threads,
-      [&](std::size_t j, int worker) {
-        const vision::AslCamera& camera = cameras[jobs[j].camera];
-        const std::size_t i = jobs[j].image;
-        const vision::GrayImage image = vision::read_gray_image(camera.images[i].path, "listed at " + camera.listed_at(i));
-        vision::AprilGridDetector& detector = detectors[std::size_t(worker)];
-        if (chain) {
-          const CameraIntrinsics& intrinsics = chain->cameras[jobs[j].camera].intrinsics;
-          if (image.width != intrinsics.width || image.height != intrinsics.height) {
-            throw io::FormatError("image '" + camera.images[i].path.string() + "' (listed at " + camera.listed_at(i) +
-                                  ") is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
-                                  " pixels; cam" + std::to_string(jobs[j].camera) + "'s resolution in --cams is " +
-                                  std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
-          }
-          results[j] = detector.detect(image, intrinsics);
-        } else {
-          results[j] = detector.detect(image);
-        }
-      },
-      show_progress ? "detect" : nullptr);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  out.tallies.resize(cameras.size());
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const vision::AprilGridDetection& d = results[j];
-    CameraDetectionTally& t = out.tallies[jobs[j].camera];
-    ++t.images;
-    t.tags_outside_grid += d.tags_outside_grid;
-    t.tags_seen_twice += d.tags_seen_twice;
-    switch (d.rejection) {
-      case vision::FrameRejection::kNone:
-        ++t.accepted;
-        t.corners += static_cast<long long>(d.corners.size());
-        out.frames.push_back(
-            d.corner_frame(cameras[jobs[j].camera].images[jobs[j].image].t_ns, static_cast<int>(jobs[j].camera)));
-        break;
-      case vision::FrameRejection::kTooFewTags: ++t.too_few_tags; break;
-      case vision::FrameRejection::kInconsistentGeometry: ++t.inconsistent; break;
+    for (std::size_t i = 0; i < cameras[c].images.size(); ++i) {
+      listed.emplace_back(c, i);
+      sources.push_back({c, cameras[c].images[i].t_ns});
     }
   }
-  // The corner file's order: by (time, camera); the jobs are by camera, then time.
-  std::stable_sort(out.frames.begin(), out.frames.end(), [](const io::CornerFrame& a, const io::CornerFrame& b) {
-    return a.t_ns != b.t_ns ? a.t_ns < b.t_ns : a.camera < b.camera;
-  });
+  RecordingDetections out;
+  out.images = listed.size();
+  out.threads = std::min<int>(threads, static_cast<int>(listed.size()));
+  const auto start = std::chrono::steady_clock::now();
+  const auto read_image = [&](std::size_t j) {
+    const auto [c, i] = listed[j];
+    const vision::AslCamera& camera = cameras[c];
+    vision::GrayImage image = vision::read_gray_image(camera.images[i].path, "listed at " + camera.listed_at(i));
+    if (chain) {
+      const CameraIntrinsics& intrinsics = chain->cameras[c].intrinsics;
+      if (image.width != intrinsics.width || image.height != intrinsics.height) {
+        throw io::FormatError("image '" + camera.images[i].path.string() + "' (listed at " + camera.listed_at(i) +
+                              ") is " + std::to_string(image.width) + " x " + std::to_string(image.height) +
+                              " pixels; cam" + std::to_string(c) + "'s resolution in --cams is " +
+                              std::to_string(intrinsics.width) + " x " + std::to_string(intrinsics.height));
+      }
+    }
+    return image;
+  };
+  const auto intrinsics = [&](std::size_t j) -> std::optional<CameraIntrinsics> {
+    if (!chain) return std::nullopt;
+    return chain->cameras[listed[j].first].intrinsics;
+  };
+  const std::vector<vision::AprilGridDetection> results =
+      detect_images(listed.size(), target, threads, read_image, intrinsics, show_progress ? "detect" : nullptr);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  DetectionSummary summary = summarise_detections(results, sources, cameras.size());
+  out.frames = std::move(summary.frames);
+  out.tallies = std::move(summary.cameras);
   return out;
 }
 

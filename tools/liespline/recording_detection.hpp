@@ -2,11 +2,9 @@
 // The AprilGrid corners of every image of an ASL recording's cameras, as `liespline detect` writes
 // them and `liespline calibrate --cams-dir` uses them; and the detection cache of the latter.
 //
-// The images are detected in parallel, one AprilGridDetector per thread (a detector is not
-// thread-safe, and its decoding table is worth building once per thread, not once per image);
-// each result goes to the image's own slot, so the frames are the same for any thread count. An
-// error in an image stops the run at the first failing image in listing order, so the message
-// does not depend on the threads either.
+// The images are read and detected in parallel (image_detection.hpp: the same frames for any
+// thread count; an error in an image stops the run at the first failing image in listing order,
+// so the message does not depend on the threads either).
 //
 // The cache is a corner file (io/corner_observations.hpp) whose comment lines start with a
 // fingerprint of what the detections depend on: the target file's bytes, the cameras' models,
@@ -24,18 +22,13 @@
 #include "liespline/io/corner_observations.hpp"
 #include "liespline/io/kalibr_camchain.hpp"
 #include "liespline/vision/asl_images.hpp"
+#include "image_detection.hpp"
 
 namespace liespline::cli {
 
-/// What is counted per camera for the summary.
-struct CameraDetectionTally {
-  int images = 0, accepted = 0, too_few_tags = 0, inconsistent = 0;
-  long long corners = 0, tags_outside_grid = 0, tags_seen_twice = 0;
-};
-
 struct RecordingDetections {
-  std::vector<io::CornerFrame> frames;       ///< accepted frames, sorted by (time, camera)
-  std::vector<CameraDetectionTally> tallies;  ///< one per camera
+  std::vector<io::CornerFrame> frames;  ///< accepted frames, sorted by (time, camera)
+  std::vector<CameraTally> tallies;     ///< one per camera
   std::size_t images = 0;
   int threads = 0;        ///< detectors used
   double seconds = 0.0;   ///< wall time of the detection

@@ -29,13 +29,6 @@ void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   if (!out) throw io::FileError("cannot write '" + path.string() + "'");
 }
 
-/// One image to render: camera c at the IMU time of an exposure.
-struct Exposure {
-  int camera;
-  TimeNs t_imu_ns;
-  TimeNs stamp_ns;  ///< the camera's clock: t_imu − τ_c
-};
-
 /// The exposure must fit in a frame period (a camera cannot expose longer) and its half in the
 /// frame margin (the trajectory begins that margin before the first exposure's time and ends it
 /// after the last row's).
@@ -50,6 +43,39 @@ void check_exposure_time(const CalibrationRecording& recording, double exposure_
 }
 
 }  // namespace
+
+std::vector<Exposure> recording_exposures(const CalibrationRecording& recording) {
+  const auto& simulated = recording.simulated;
+  std::vector<Exposure> exposures;
+  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
+    for (const TimeNs t : simulated.exposure_times_ns) {
+      exposures.push_back({int(c), t, t - simulated.cameras[c].time_offset_ns});
+    }
+  }
+  return exposures;
+}
+
+vision::GrayImage render_exposure(const CalibrationRecording& recording, const std::vector<Exposure>& exposures,
+                                  std::size_t k, const RenderSettings& settings) {
+  const Exposure& e = exposures[k];
+  const simulation::SimulatedCamera& camera = recording.simulated.cameras[std::size_t(e.camera)];
+  // τ [s] after the image's IMU time, in integer ns as the simulator rounds a row's time.
+  const auto T_c_t_at = [&](double tau_s) {
+    const PoseKinematics<double> pose =
+        pose_kinematics<kValue>(recording.simulated.trajectory, e.t_imu_ns + TimeNs(std::llround(tau_s * 1e9)));
+    return camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
+  };
+  const vision::AprilGridExposure exposure{.exposure_time_s = settings.exposure_time_s,
+                                           .sub_exposures = settings.sub_exposures,
+                                           .line_delay_s = camera.line_delay_s};
+  vision::AprilGridRenderOptions options;
+  options.supersampling = settings.supersampling;
+  options.vignetting = settings.vignetting;
+  options.noise_sigma = settings.noise_sigma;
+  // One noise stream per image, from the recording's seed: the same images for any thread count.
+  options.noise_seed = recording.options.seed * 1'000'003u + k;
+  return vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t_at, exposure, options);
+}
 
 void check_rendered_folder(const fs::path& directory) {
   std::error_code error;
@@ -84,13 +110,8 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
                                           const RenderSettings& settings, bool show_progress) {
   const auto& simulated = recording.simulated;
   check_exposure_time(recording, settings.exposure_time_s);
+  const std::vector<Exposure> exposures = recording_exposures(recording);
   check_rendered_folder(directory);
-  std::vector<Exposure> exposures;
-  for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
-    for (const TimeNs t : simulated.exposure_times_ns) {
-      exposures.push_back({int(c), t, t - simulated.cameras[c].time_offset_ns});
-    }
-  }
   create_output_directory(directory);
   const fs::path staging_path = directory / (".mav0.partial-" + std::to_string(::getpid()));
   std::error_code ignored;
@@ -116,26 +137,8 @@ StagedImageFolder render_recording_images(const CalibrationRecording& recording,
       exposures.size(), settings.threads,
       [&](std::size_t k, int) {
         const Exposure& e = exposures[k];
-        const simulation::SimulatedCamera& camera = simulated.cameras[std::size_t(e.camera)];
-        // τ [s] after the image's IMU time, in integer ns as the simulator rounds a row's time.
-        const auto T_c_t_at = [&](double tau_s) {
-          const PoseKinematics<double> pose =
-              pose_kinematics<kValue>(simulated.trajectory, e.t_imu_ns + TimeNs(std::llround(tau_s * 1e9)));
-          return camera.T_c_i * SE3d(pose.rotation, pose.position).inverse();  // world = target
-        };
-        const vision::AprilGridExposure exposure{.exposure_time_s = settings.exposure_time_s,
-                                                 .sub_exposures = settings.sub_exposures,
-                                                 .line_delay_s = camera.line_delay_s};
-        vision::AprilGridRenderOptions options;
-        options.supersampling = settings.supersampling;
-        options.vignetting = settings.vignetting;
-        options.noise_sigma = settings.noise_sigma;
-        // One noise stream per image, from the recording's seed: the same images for any thread count.
-        options.noise_seed = recording.options.seed * 1'000'003u + k;
-        const vision::GrayImage image =
-            vision::render_aprilgrid(camera.intrinsics, recording.options.target, T_c_t_at, exposure, options);
         write_bytes(staging_path / ("cam" + std::to_string(e.camera)) / "data" / (std::to_string(e.stamp_ns) + ".png"),
-                    vision::encode_png(image));
+                    vision::encode_png(render_exposure(recording, exposures, k, settings)));
       },
       show_progress ? "render" : nullptr);
   return staging;
