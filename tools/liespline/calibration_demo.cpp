@@ -25,6 +25,7 @@
 #include "parallel_jobs.hpp"
 #include "rendered_recording.hpp"
 #include "simulation_scenario.hpp"
+#include "json_values.hpp"
 #include "vector_text.hpp"
 
 namespace liespline::cli {
@@ -133,8 +134,6 @@ double difference_in_sigmas(const CameraImuCalibrationResult& autodiff, const Ca
   return largest;
 }
 
-json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 json comparison_json(const CameraComparison& c) {
   json sigma = nullptr;
@@ -374,7 +373,7 @@ void run_calibration_demo(const CalibrationDemoOptions& o) {
         << " frames/s, " << o.threads << " threads)\n"
         << "detect:   " << detections.size() << " images in " << fixed(detect_s, 2) << " s ("
         << fixed(double(detections.size()) / detect_s, 1) << " frames/s, " << o.threads << " threads)\n";
-    for (std::size_t c = 0; c < camera_count; ++c) out << "  " << summary_line("cam" + std::to_string(c), detected.cameras[c]);
+    for (std::size_t c = 0; c < camera_count; ++c) out << "  " << summary_line("cam" + std::to_string(c), detected.cameras[c]) << "\n";
     out << "  corners against the exact projections: RMS " << fixed(accuracy.rms_px, 3) << " px ("
         << fixed(accuracy.axis_rms_px, 3) << " px per axis), max "
         << fixed(accuracy.max_px, 3) << " px over " << accuracy.corners << " corners (" << accuracy.expected

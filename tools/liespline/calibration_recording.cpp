@@ -11,6 +11,7 @@
 #include "liespline/io/io_errors.hpp"
 #include "liespline/io/kalibr_target.hpp"
 #include "liespline/io/spline_io.hpp"
+#include "json_values.hpp"
 #include "number_checks.hpp"
 #include "output_set.hpp"
 #include "usage_error.hpp"
@@ -18,33 +19,25 @@
 namespace liespline::cli {
 namespace {
 
-nlohmann::json matrix_json(const Eigen::Matrix4d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  return rows;
-}
-
-nlohmann::json vector_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 nlohmann::json truth_json(const CalibrationRecording& recording, const std::string& trajectory_file) {
   const auto& simulated = recording.simulated;
   nlohmann::json cameras = nlohmann::json::array();
   for (std::size_t c = 0; c < simulated.cameras.size(); ++c) {
     const simulation::SimulatedCamera& camera = simulated.cameras[c];
     cameras.push_back({{"camera", "cam" + std::to_string(c)},
-                       {"T_c_i", matrix_json(camera.T_c_i.matrix())},
+                       {"T_c_i", matrix_json<nlohmann::json>(camera.T_c_i.matrix())},
                        {"timeshift_cam_imu_ns", camera.time_offset_ns},
                        {"line_delay_s", camera.line_delay_s}});
   }
   const simulation::ImuBiasSample& first = simulated.imu.biases.front();
   const simulation::ImuBiasSample& last = simulated.imu.biases.back();
   return {{"format", "liespline-calibration-truth/1"},
-          {"gravity_w", vector_json(simulated.gravity)},
+          {"gravity_w", vector_json<nlohmann::json>(simulated.gravity)},
           {"biases",
-           {{"first", {{"t_ns", first.t_ns}, {"gyroscope", vector_json(first.gyroscope)},
-                       {"accelerometer", vector_json(first.accelerometer)}}},
-            {"last", {{"t_ns", last.t_ns}, {"gyroscope", vector_json(last.gyroscope)},
-                      {"accelerometer", vector_json(last.accelerometer)}}}}},
+           {{"first", {{"t_ns", first.t_ns}, {"gyroscope", vector_json<nlohmann::json>(first.gyroscope)},
+                       {"accelerometer", vector_json<nlohmann::json>(first.accelerometer)}}},
+            {"last", {{"t_ns", last.t_ns}, {"gyroscope", vector_json<nlohmann::json>(last.gyroscope)},
+                      {"accelerometer", vector_json<nlohmann::json>(last.accelerometer)}}}}},
           {"cameras", cameras},
           {"imu_trajectory", trajectory_file},
           {"camera_rate_hz", recording.options.camera_rate_hz},

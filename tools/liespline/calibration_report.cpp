@@ -5,6 +5,7 @@
 #include <string>
 
 #include "liespline/optimisation/fit_choice_names.hpp"
+#include "json_values.hpp"
 #include "output_set.hpp"
 #include "plot_script.hpp"
 #include "sample_csv.hpp"
@@ -18,23 +19,14 @@ using json = nlohmann::ordered_json;
 constexpr const char* kPlotFiles[] = {"calibration_corners.csv", "calibration_report.json", "reprojection_time.png",
                                       "reprojection_image.png", "imu.png"};
 
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-json matrix_json(const Eigen::Matrix4d& m) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
-  return rows;
-}
-
 /// SE3 as translation, quaternion (x, y, z, w) and the 4x4 matrix.
 json se3_json(const SE3d& T) {
   const Eigen::Vector4d q = T.rotation().parameters();
-  return {{"translation", vec(T.translation())},
+  return {{"translation", vector_json(T.translation())},
           {"quaternion", json::array({q[0], q[1], q[2], q[3]})},
           {"matrix", matrix_json(T.matrix())}};
 }
 
-json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
 /// The camera's intrinsics: model names, parameter names and values (Kalibr's order), and their σ.
 json intrinsics_json(const CalibratedCamera& c) {
@@ -57,11 +49,11 @@ json residual_rms_json(const SensorResidualRms& s) {
   return {{"sensor", s.sensor},
           {"unit", s.unit},
           {"count", s.count},
-          {"rms", vec(s.rms)},
-          {"sigma", vec(s.sigma)},
-          {"normalised_rms", vec(s.normalised_rms)},
-          {"lag1_correlation", vec(s.lag1_correlation)},
-          {"normalised_robust_scale", vec(s.normalised_robust_scale)},
+          {"rms", vector_json(s.rms)},
+          {"sigma", vector_json(s.sigma)},
+          {"normalised_rms", vector_json(s.normalised_rms)},
+          {"lag1_correlation", vector_json(s.lag1_correlation)},
+          {"normalised_robust_scale", vector_json(s.normalised_robust_scale)},
           {"outlier_fraction", s.outlier_fraction},
           {"sigma_scale", s.sigma_scale}};
 }
@@ -95,14 +87,14 @@ json calibration_result_json(const CameraImuCalibrationResult& r) {
     json sigma = nullptr;
     if (c.camera_from_imu_sigma) {
       const Eigen::Matrix<double, 6, 1>& s = *c.camera_from_imu_sigma;
-      sigma = {{"translation", vec(s.head<3>())}, {"rotation", vec(s.tail<3>())}};
+      sigma = {{"translation", vector_json(s.head<3>())}, {"rotation", vector_json(s.tail<3>())}};
     }
     cameras.push_back({{"camera_from_imu", se3_json(c.camera_from_imu)},
                        {"initial_camera_from_imu", se3_json(c.initial_camera_from_imu)},
                        {"camera_from_imu_sigma", sigma},
                        {"time_offset_s", c.time_offset_s},
                        {"initial_time_offset_s", c.initial_time_offset_s},
-                       {"time_offset_sigma_s", optional_number(c.time_offset_sigma_s)},
+                       {"time_offset_sigma_s", optional_json(c.time_offset_sigma_s)},
                        {"intrinsics", intrinsics_json(c)},
                        {"frames", c.frames},
                        {"frames_used", c.frames_used},
@@ -124,11 +116,11 @@ json calibration_result_json(const CameraImuCalibrationResult& r) {
     return {{"order", spline->order}, {"t0_ns", spline->t0_ns}, {"dt_ns", spline->dt_ns}, {"control_points", points}};
   };
   return {{"cameras", cameras},
-          {"gyroscope_bias", vec(r.gyroscope_bias)},
-          {"accelerometer_bias", vec(r.accelerometer_bias)},
+          {"gyroscope_bias", vector_json(r.gyroscope_bias)},
+          {"accelerometer_bias", vector_json(r.accelerometer_bias)},
           {"gyroscope_bias_spline", spline_json(r.gyroscope_bias_spline)},
           {"accelerometer_bias_spline", spline_json(r.accelerometer_bias_spline)},
-          {"gravity", vec(r.gravity)},
+          {"gravity", vector_json(r.gravity)},
           {"gyroscope_normalised_rms", r.gyroscope_normalised_rms},
           {"accelerometer_normalised_rms", r.accelerometer_normalised_rms},
           {"imu_residual_rms", residuals},

@@ -52,7 +52,7 @@ std::string summary_line(const std::string& name, const CameraTally& t) {
   out << name << ": " << t.images << " images, " << t.accepted << " frames accepted, "
       << t.too_few_tags + t.inconsistent << " rejected (" << t.too_few_tags << " too few tags, " << t.inconsistent
       << " inconsistent geometry), " << t.corners << " corners; tags ignored: " << t.tags_outside_grid
-      << " outside the grid, " << t.tags_seen_twice << " seen twice\n";
+      << " outside the grid, " << t.tags_seen_twice << " seen twice";
   return out.str();
 }
 

@@ -49,7 +49,8 @@ struct DetectionSummary {
 DetectionSummary summarise_detections(const std::vector<vision::AprilGridDetection>& detections,
                                       const std::vector<ImageSource>& sources, std::size_t camera_count);
 
-/// "camN: I images, A frames accepted, R rejected (...), C corners; tags ignored: ...\n"
+/// "camN: I images, A frames accepted, R rejected (...), C corners; tags ignored: ..." (one line,
+/// without its line break)
 std::string summary_line(const std::string& name, const CameraTally& tally);
 
 }  // namespace liespline::cli

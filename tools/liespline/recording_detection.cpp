@@ -36,11 +36,7 @@ std::string file_bytes(const std::filesystem::path& path) {
 
 std::vector<std::string> RecordingDetections::summary_lines() const {
   std::vector<std::string> lines;
-  for (std::size_t c = 0; c < tallies.size(); ++c) {
-    std::string line = summary_line("cam" + std::to_string(c), tallies[c]);
-    if (!line.empty() && line.back() == '\n') line.pop_back();
-    lines.push_back(std::move(line));
-  }
+  for (std::size_t c = 0; c < tallies.size(); ++c) lines.push_back(summary_line("cam" + std::to_string(c), tallies[c]));
   return lines;
 }
 
