@@ -98,7 +98,7 @@ if(LIESPLINE_BUILD_VISION)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag>=3.1)
   add_library(liespline_vision STATIC vision/aprilgrid_pattern.cpp vision/aprilgrid_renderer.cpp
-    vision/aprilgrid_detector.cpp vision/image_file.cpp vision/asl_images.cpp vision/png_codec.cpp)
+    vision/aprilgrid_detector.cpp vision/image_noise.cpp vision/image_file.cpp vision/asl_images.cpp vision/png_codec.cpp)
   add_library(liespline::vision ALIAS liespline_vision)
   set_target_properties(liespline_vision PROPERTIES EXPORT_NAME vision POSITION_INDEPENDENT_CODE ON)
   # liespline::io: the io types of the detections (CornerFrame) and data.csv's line reader and errors.

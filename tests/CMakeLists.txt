@@ -181,6 +181,7 @@ endif()
 if(TARGET liespline::vision)
   liespline_add_test(test_vision_aprilgrid liespline::vision LABEL vision)
   liespline_short_fits_in_slow_builds(test_vision_aprilgrid)  # one rendered view per camera model
+  liespline_add_test(test_vision_image_noise liespline::vision LABEL vision)
   # Image files and ASL camera folders; the tests write their PNGs with OpenCV's imgcodecs.
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
   liespline_add_test(test_vision_images liespline::vision opencv_core opencv_imgcodecs LABEL vision)

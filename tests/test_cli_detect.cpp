@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
+#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -142,6 +144,9 @@ TEST_F(CliDetect, CornersMatchTheExactProjections) {
   EXPECT_NE(r.out.find("cam1: " + kImages + ", " + std::to_string(kImagesPerCamera) + " frames accepted, 0 rejected"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0 outside the grid, 0 seen twice"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frames/s"), std::string::npos) << r.out;
+  // Noiseless renders: each camera's median noise at the estimator's resolution (vision/image_noise.hpp).
+  const std::regex noiseless("image noise sigma 0\\.0[0-9] grey levels \\(median\\)");
+  EXPECT_EQ(std::distance(std::sregex_iterator(r.out.begin(), r.out.end(), noiseless), std::sregex_iterator()), 2) << r.out;
 
   const CalibrationTarget target = test::tum_vi_board();
   const std::vector<CameraIntrinsics> cameras = scene_cameras();

@@ -341,6 +341,54 @@ TEST(AprilGridRendering, NoiseIsSeededAndTheDetectorCopesWithIt) {
             std::string::npos);
 }
 
+// The threshold contrast chosen from the noise (aprilgrid_detector.hpp) stops libapriltag from
+// segmenting the noise, which is only faster (bench_aprilgrid_detection): the corners are the
+// ones libapriltag's default contrast 5 gives, and those of a contrast far above the noise's
+// range, on noisy images of every camera model. The detection reports the noise it measured.
+TEST(AprilGridDetection, TheThresholdContrastFromTheNoiseFindsTheSameCorners) {
+  const CalibrationTarget target = tum_vi_board();
+#ifndef LIESPLINE_SHORT_FITS
+  const std::vector<CameraModelKind> kinds = {CameraModelKind::kPinholeRadtan, CameraModelKind::kPinholeEquidistant,
+                                              CameraModelKind::kDoubleSphere};
+  const std::vector<double> sigmas = {1.0, 3.0};
+#else
+  // Sanitizer builds: the fisheye with the smallest tags at the stronger noise (the contrast-5
+  // detection of the noise is what takes the time there: 9 s for this one view).
+  const std::vector<CameraModelKind> kinds = {CameraModelKind::kPinholeEquidistant};
+  const std::vector<double> sigmas = {3.0};
+#endif
+  for (const CameraModelKind kind : kinds) {
+    const CameraIntrinsics camera = camera_of(kind);
+    const SE3d T_c_t = pose_looking_at_board(target, 0.002 * test::centre_focal_length_px(camera), 0.55, 0.8, -0.6);
+    for (const double sigma : sigmas) {
+      AprilGridRenderOptions render;
+      render.noise_sigma = sigma;
+      const GrayImage image = render_aprilgrid(camera, target, T_c_t, render);
+      const AprilGridDetection automatic = detect_aprilgrid(image, target, camera);
+      ASSERT_TRUE(automatic.accepted()) << automatic.why_rejected;
+      EXPECT_NEAR(automatic.noise_sigma, std::sqrt(sigma * sigma + 1.0 / 12.0), 0.05 * sigma) << int(kind);
+      EXPECT_GE(automatic.tags_found, 30) << int(kind) << " " << sigma;
+      for (const int contrast : {5, 60}) {
+        AprilGridDetectionOptions options;
+        options.min_white_black_diff = contrast;
+        const AprilGridDetection fixed = detect_aprilgrid(image, target, camera, options);
+        ASSERT_EQ(fixed.corners.size(), automatic.corners.size()) << int(kind) << " " << sigma << " " << contrast;
+        for (std::size_t i = 0; i < fixed.corners.size(); ++i) {
+          EXPECT_EQ(fixed.corners[i].corner_id, automatic.corners[i].corner_id);
+          EXPECT_EQ(fixed.corners[i].pixel, automatic.corners[i].pixel) << fixed.corners[i].corner_id;
+        }
+      }
+    }
+  }
+  for (const int contrast : {-1, 256}) {
+    AprilGridDetectionOptions options;
+    options.min_white_black_diff = contrast;
+    EXPECT_NE(message_of<InvalidArgument>([&] { AprilGridDetector detector(target, options); })
+                  .find("min_white_black_diff " + std::to_string(contrast)),
+              std::string::npos);
+  }
+}
+
 TEST(AprilGridRendering, FromBehindTheBoardIsBlankAndTheDetectorFindsNothing) {
   const Scene scene;
   // The same camera mirrored through the board's plane: it sees the back of the paper.

@@ -16,6 +16,8 @@ extern "C" {
 #include <apriltag/tag36h11.h>
 }
 
+#include "liespline/vision/image_noise.hpp"
+
 namespace liespline::vision {
 
 namespace {
@@ -27,6 +29,12 @@ constexpr int kBorderWidening = 1;
 // misread id rarer; the homography check catches what slips through.
 constexpr int kCorrectedBits = 1;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// The threshold contrast from the noise (aprilgrid_detector.hpp says why): ⌈6σ̂⌉, not below
+// libapriltag's own default 5, and not above 40, so that an image whose noise is overestimated
+// still keeps tags of 1/6 of the grey range.
+constexpr double kNoiseRangeFactor = 6.0;
+constexpr int kMinThresholdContrast = 5;
+constexpr int kMaxThresholdContrast = 40;
 
 void check_options(const AprilGridDetectionOptions& options) {
   const auto fail = [](const std::string& what) { throw InvalidArgument(what); };
@@ -57,6 +65,10 @@ void check_options(const AprilGridDetectionOptions& options) {
           "max_corner_residual_px", "finite and > 0");
   require(options.quad_decimate, std::isfinite(options.quad_decimate) && options.quad_decimate >= 1.0,
           "quad_decimate", "finite and >= 1");
+  if (options.min_white_black_diff) {
+    require(*options.min_white_black_diff, *options.min_white_black_diff >= 0 && *options.min_white_black_diff <= 255,
+            "min_white_black_diff", "in [0, 255]");
+  }
 }
 
 struct DecodedTag {
@@ -198,6 +210,8 @@ struct AprilGridDetector::Impl {
 };
 
 std::vector<DecodedTag> AprilGridDetector::Impl::decode(const cv::Mat& pixels, AprilGridDetection* detection) {
+  detector->qtp.min_white_black_diff = options.min_white_black_diff.value_or(
+      std::clamp(int(std::ceil(kNoiseRangeFactor * detection->noise_sigma)), kMinThresholdContrast, kMaxThresholdContrast));
   cv::LUT(pixels, brightening, brightened);
   image_u8_t view{brightened.cols, brightened.rows, int(brightened.step[0]), brightened.data};
   zarray_t* found = apriltag_detector_detect(detector, &view);
@@ -262,6 +276,7 @@ AprilGridDetection AprilGridDetector::Impl::detect(const GrayImage& image, const
 
   // A header over our pixels: no copy (OpenCV and libapriltag only read them).
   const cv::Mat pixels(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
+  detection.noise_sigma = estimate_noise_sigma(image);
   const std::vector<DecodedTag> tags = decode(pixels, &detection);
   detection.tags_found = int(tags.size());
   if (detection.tags_found < options.min_tags) {

@@ -38,6 +38,7 @@ std::vector<vision::AprilGridDetection> detect_images(
 struct CameraTally {
   int images = 0, accepted = 0, too_few_tags = 0, inconsistent = 0;
   long long corners = 0, tags_outside_grid = 0, tags_seen_twice = 0;
+  double median_noise_sigma = 0.0;  ///< of the images' noise σ̂ [grey levels] (vision/image_noise.hpp)
 };
 
 struct DetectionSummary {
@@ -49,8 +50,8 @@ struct DetectionSummary {
 DetectionSummary summarise_detections(const std::vector<vision::AprilGridDetection>& detections,
                                       const std::vector<ImageSource>& sources, std::size_t camera_count);
 
-/// "camN: I images, A frames accepted, R rejected (...), C corners; tags ignored: ..." (one line,
-/// without its line break)
+/// "camN: I images, A frames accepted, R rejected (...), C corners; tags ignored: ...; image noise
+/// sigma S grey levels (median)" (one line, without its line break)
 std::string summary_line(const std::string& name, const CameraTally& tally);
 
 }  // namespace liespline::cli

@@ -18,9 +18,21 @@
 // for the frontal pinhole view, 6-15 through the fisheye models): aruco traces 8-connected contours,
 // so the diagonal contacts at the corner squares still merge a tag with its neighbours, and its
 // polygon fit suffers from fisheye-curved edges. Without the brightening libapriltag found 4-26.
-// Time per frame (bench/bench_aprilgrid_detection.cpp, -O2, docs/benchmarks.md): 4.9 ms for the
-// whole detection on one core (203 frames/s, 35 of 36 tags per frame), 2.7 ms at quad_decimate 2
-// (32 tags); aruco's decoding alone took 5.4 ms for 21 tags.
+// Time per frame (bench/bench_aprilgrid_detection.cpp, -O2, docs/benchmarks.md, one run): 6.9 ms
+// for the whole detection on one core (144 frames/s, 35 of 36 tags per frame), 7.2 ms with pixel
+// noise of σ = 2 (140 frames/s), 4.1 ms at quad_decimate 2 (32 tags); aruco's decoding alone took
+// 3.9 ms for 21 tags.
+//
+// The threshold contrast. libapriltag segments the (brightened) image into black and white
+// wherever a 12 × 12 pixel neighbourhood spans more than min_white_black_diff grey levels; at its
+// default of 5 the pixel noise of flat regions (σ of 1-4 grey levels, as real sensors and our
+// renderer give) is segmented too, into thousands of small clusters that cost 4-6 times the time
+// of the tags themselves (25-43 instead of 140-160 frames/s on one core). Unless the option sets
+// it, the detector measures each image's noise σ̂ (image_noise.hpp) and uses ⌈6σ̂⌉, between 5 and
+// 40: 6σ̂ is about the range that noise reaches over the neighbourhood (measured on rendered
+// recordings: σ = 1, 2 and 4 needed 6-10, 10 and 20), and the tags, whose black and white are
+// 100-250 grey levels apart once brightened, are far above it: the corners found were identical
+// for every value from 5 to 80 on the tests' views and on rendered recordings of σ = 0-4.
 //
 // libapriltag puts the centre of the top-left pixel at (0.5, 0.5) (measured: its corners sat
 // +0.5 px in u and v from the exact projections); 0.5 is subtracted before the refinement. Its
@@ -70,6 +82,10 @@ struct AprilGridDetectionOptions {
   double max_subpixel_displacement_px = 1.224744871391589;
   /// libapriltag's quad_decimate: 1 finds the smallest tags, 2 is about twice as fast.
   double quad_decimate = 1.0;
+  /// libapriltag's min_white_black_diff, in [0, 255]: the contrast [grey levels of the brightened
+  /// image] below which a 12 × 12 pixel neighbourhood is left unsegmented. Unset: from each image's
+  /// noise σ̂ (image_noise.hpp), clamp(⌈6σ̂⌉, 5, 40) (the file comment says why).
+  std::optional<int> min_white_black_diff;
 };
 
 enum class FrameRejection : std::uint8_t {
@@ -87,6 +103,7 @@ struct AprilGridDetection {
   int corners_dropped = 0;       ///< of the tags used: too narrow to refine, moved too far, off the homography
   FrameRejection rejection = FrameRejection::kNone;
   double homography_rms_px = 0.0;  ///< the check's residual (0 when not reached)
+  double noise_sigma = 0.0;        ///< the image's pixel noise σ̂ [grey levels] (image_noise.hpp)
   std::string why_rejected;        ///< empty when used
 
   bool accepted() const { return rejection == FrameRejection::kNone; }
