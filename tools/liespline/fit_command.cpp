@@ -50,7 +50,7 @@ struct FitCommandOptions {
   double position_sigma_m = 0.01, rotation_sigma_rad = 0.01;
   bool estimate_biases = true, estimate_gravity = true, estimate_time_offset = false;
   double max_time_offset_s = 0.05;
-  std::vector<double> gravity = {0.0, 0.0, -9.81};
+  std::vector<double> gravity = vector3_default(ImuFitOptions{}.gravity);
   BiasModel bias_model = BiasModel::kConstant;
   double bias_knot_spacing_s = 1.0;
   std::string smoothness = "none";

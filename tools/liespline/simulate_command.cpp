@@ -24,22 +24,25 @@
 namespace liespline::cli {
 namespace {
 
+// The scenario's defaults are the options' defaults (one source for them).
+const ScenarioSettings kScenarioDefaults;
+
 struct SimulateOptions {
   std::string out_dir;
   std::optional<std::string> spline_path;
   std::string trajectory = "handheld";
-  double duration_s = 60.0;
-  double truth_knot_spacing_s = 0.05;
-  std::int64_t start_ns = 1'700'000'000'000'000'000;
-  std::uint64_t seed = 1;
+  double duration_s = kScenarioDefaults.reference.duration_s;
+  double truth_knot_spacing_s = double(kScenarioDefaults.reference.knot_spacing_ns) / 1e9;
+  std::int64_t start_ns = kScenarioDefaults.reference.t0_ns;
+  std::uint64_t seed = kScenarioDefaults.seed;
   std::optional<std::string> imu_noise_path;
   std::optional<double> imu_rate_hz;
-  std::vector<double> gravity = {0.0, 0.0, -9.81};
-  std::vector<double> gyro_bias = {-0.0022, 0.0207, 0.0758};
-  std::vector<double> accel_bias = {-0.014, 0.104, 0.093};
-  double pose_rate_hz = 100.0;
-  double position_sigma_m = 1e-3;
-  double rotation_sigma_rad = 1e-3;
+  std::vector<double> gravity = vector3_default(kScenarioDefaults.gravity);
+  std::vector<double> gyro_bias = vector3_default(kScenarioDefaults.initial_gyroscope_bias);
+  std::vector<double> accel_bias = vector3_default(kScenarioDefaults.initial_accelerometer_bias);
+  double pose_rate_hz = kScenarioDefaults.poses.rate_hz;
+  double position_sigma_m = kScenarioDefaults.poses.position_sigma_m;
+  double rotation_sigma_rad = kScenarioDefaults.poses.rotation_sigma_rad;
   bool quiet = false;
   // --calibration
   bool calibration = false;

@@ -24,6 +24,9 @@ inline CLI::Option* add_vector3_option(CLI::App* app, const std::string& name, s
       ->capture_default_str();
 }
 
+/// A 3-vector as the default value of an option registered by add_vector3_option.
+inline std::vector<double> vector3_default(const Eigen::Vector3d& value) { return {value.x(), value.y(), value.z()}; }
+
 /// The value of an option registered by add_vector3_option.
 inline Eigen::Vector3d vector3_option(const std::vector<double>& value) {
   return Eigen::Vector3d(value.at(0), value.at(1), value.at(2));
