@@ -134,7 +134,6 @@ double difference_in_sigmas(const CameraImuCalibrationResult& autodiff, const Ca
   return largest;
 }
 
-
 json comparison_json(const CameraComparison& c) {
   json sigma = nullptr;
   if (c.sigma) sigma = {{"translation_m", vector_json(c.sigma->head<3>())}, {"rotation_rad", vector_json(c.sigma->tail<3>())}};

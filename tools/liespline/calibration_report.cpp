@@ -27,7 +27,6 @@ json se3_json(const SE3d& T) {
           {"matrix", matrix_json(T.matrix())}};
 }
 
-
 /// The camera's intrinsics: model names, parameter names and values (Kalibr's order), and their σ.
 json intrinsics_json(const CalibratedCamera& c) {
   const CameraIntrinsics& k = c.intrinsics;

@@ -24,25 +24,29 @@
 namespace liespline::cli {
 namespace {
 
-// The scenario's defaults are the options' defaults (one source for them).
-const ScenarioSettings kScenarioDefaults;
+// The scenario's defaults are the options' defaults (one source for them); built on first use,
+// not at the start of every subcommand.
+const ScenarioSettings& scenario_defaults() {
+  static const ScenarioSettings defaults;
+  return defaults;
+}
 
 struct SimulateOptions {
   std::string out_dir;
   std::optional<std::string> spline_path;
   std::string trajectory = "handheld";
-  double duration_s = kScenarioDefaults.reference.duration_s;
-  double truth_knot_spacing_s = double(kScenarioDefaults.reference.knot_spacing_ns) / 1e9;
-  std::int64_t start_ns = kScenarioDefaults.reference.t0_ns;
-  std::uint64_t seed = kScenarioDefaults.seed;
+  double duration_s = scenario_defaults().reference.duration_s;
+  double truth_knot_spacing_s = double(scenario_defaults().reference.knot_spacing_ns) / 1e9;
+  std::int64_t start_ns = scenario_defaults().reference.t0_ns;
+  std::uint64_t seed = scenario_defaults().seed;
   std::optional<std::string> imu_noise_path;
   std::optional<double> imu_rate_hz;
-  std::vector<double> gravity = vector3_default(kScenarioDefaults.gravity);
-  std::vector<double> gyro_bias = vector3_default(kScenarioDefaults.initial_gyroscope_bias);
-  std::vector<double> accel_bias = vector3_default(kScenarioDefaults.initial_accelerometer_bias);
-  double pose_rate_hz = kScenarioDefaults.poses.rate_hz;
-  double position_sigma_m = kScenarioDefaults.poses.position_sigma_m;
-  double rotation_sigma_rad = kScenarioDefaults.poses.rotation_sigma_rad;
+  std::vector<double> gravity = vector3_default(scenario_defaults().gravity);
+  std::vector<double> gyro_bias = vector3_default(scenario_defaults().initial_gyroscope_bias);
+  std::vector<double> accel_bias = vector3_default(scenario_defaults().initial_accelerometer_bias);
+  double pose_rate_hz = scenario_defaults().poses.rate_hz;
+  double position_sigma_m = scenario_defaults().poses.position_sigma_m;
+  double rotation_sigma_rad = scenario_defaults().poses.rotation_sigma_rad;
   bool quiet = false;
   // --calibration
   bool calibration = false;

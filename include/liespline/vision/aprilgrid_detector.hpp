@@ -30,9 +30,10 @@
 // of the tags themselves (25-43 instead of 140-160 frames/s on one core). Unless the option sets
 // it, the detector measures each image's noise σ̂ (image_noise.hpp) and uses ⌈6σ̂⌉, between 5 and
 // 40: 6σ̂ is about the range that noise reaches over the neighbourhood (measured on rendered
-// recordings: σ = 1, 2 and 4 needed 6-10, 10 and 20), and the tags, whose black and white are
-// 100-250 grey levels apart once brightened, are far above it: the corners found were identical
-// for every value from 5 to 80 on the tests' views and on rendered recordings of σ = 0-4.
+// recordings: σ = 2 and 4 needed 10 and 20), and the tags, whose black and white are 100-250 grey
+// levels apart once brightened, are far above it: on rendered recordings of σ = 1, 2 and 4 the
+// corner files were byte-identical for every value from 5 to 40, and on the tests' views 5, 15,
+// 40 and 80 gave the same corner counts and RMS (docs/detection.md).
 //
 // libapriltag puts the centre of the top-left pixel at (0.5, 0.5) (measured: its corners sat
 // +0.5 px in u and v from the exact projections); 0.5 is subtracted before the refinement. Its
